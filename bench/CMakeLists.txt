@@ -1,0 +1,2 @@
+include(NaokitSubdirs)
+naokit_add_subdirs()
