@@ -1,8 +1,6 @@
-// The subcommands of the `naokit` tool. Each lives in its own file and registers itself with a
-// static NAOKIT_COMMAND(...) line, so adding one touches nothing else:
-//   memory_command.cpp  list / get / watch on a running broker's blackboard
-//   call_command.cpp    call a bound method of a module
-//   log_command.cpp     info / extract / cut / convert naokit logs
+// Subcommand registry shared by the command-line programs (naokit, naovi, naomo). Each subcommand
+// lives in its own file and registers itself with one NAOKIT_COMMAND(...) line, so adding one touches
+// nothing else.
 #pragma once
 
 #include <vector>
@@ -11,13 +9,16 @@ namespace naokit::cli {
 
 struct Command {
   const char* name;
-  const char* summary;  // one line for `naokit --help`
+  const char* summary;  // one line for `TOOL --help`
   // Takes the arguments after the tool's name (argv[0] is the subcommand); returns the exit code.
   int (*run)(int argc, char** argv);
 };
 
 bool registerCommand(const Command& c);
 const std::vector<Command>& commands();
+
+// The whole main(): dispatches argv[1] to its command; `--help` lists them.
+int runMain(const char* tool, int argc, char** argv);
 
 }  // namespace naokit::cli
 
