@@ -19,6 +19,11 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 option(BUILD_SHARED_LIBS "Build naokit's libraries as shared objects" ON)
 # Installed programs find naokit's libraries beside them: copy bin/ and lib/ to the robot together.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# The robot's own OS has an older libstdc++ than the cross compiler's: link the C++ runtime statically.
+option(NAOKIT_STATIC_RUNTIME "Link libstdc++ and libgcc statically into naokit's binaries" OFF)
+if(NAOKIT_STATIC_RUNTIME)
+  add_link_options(-static-libstdc++ -static-libgcc)
+endif()
 option(NAOKIT_WERROR "Treat warnings as errors" OFF)
 option(NAOKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NAOKIT_BUILD_TESTS "Build the tests" ON)
