@@ -1,0 +1,1 @@
+naokit_tool(naokit-broker naokit::core)
