@@ -22,6 +22,7 @@ step "3. ASan+UBSan build" make --no-print-directory asan
 step "3. ASan+UBSan tests" make --no-print-directory test-asan
 step "4. Geode cross build" make --no-print-directory geode
 step "4. Geode tests (qemu)" make --no-print-directory test-geode
+step "5. fuzz (log readers)" bash scripts/fuzz.sh
 echo "=== summary"
 printf '%s\n' "${summary[@]}"
 exit $failed

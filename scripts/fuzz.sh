@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of fuzz/ in build/fuzz (clang++-14, -fsanitize=fuzzer,address,undefined)
+# and runs each for a bounded time. Fails (non-zero exit) when a target finds a crash, a leak or a
+# sanitizer report; the reproducer is left in build/fuzz/artifacts/.
+#   FUZZ_SECONDS=30 scripts/fuzz.sh          (seconds per target; default 30)
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+SECONDS_PER_TARGET=${FUZZ_SECONDS:-30}
+CXX=${FUZZ_CXX:-clang++-14}
+OUT=build/fuzz
+mkdir -p "$OUT/artifacts"
+command -v "$CXX" >/dev/null || { echo "fuzz.sh: $CXX not found (Debian: clang-14, libclang-rt-14-dev)"; exit 1; }
+
+LIB_SRCS=(src/common/log/*.cpp src/common/value.cpp src/common/clock.cpp)
+FLAGS=(-std=c++17 -O1 -g -Iinclude -fno-omit-frame-pointer)
+SAN=(-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+
+echo "=== fuzz: building into $OUT"
+"$CXX" "${FLAGS[@]}" fuzz/seed_log.cpp "${LIB_SRCS[@]}" -pthread -o "$OUT/seed_log"
+rm -rf "$OUT/seeds" && mkdir -p "$OUT/seeds/log_reader_fuzz" "$OUT/seeds/log_codec_fuzz"
+"$OUT/seed_log" "$OUT/seeds/log_reader_fuzz/raw.nklog" 0
+"$OUT/seed_log" "$OUT/seeds/log_reader_fuzz/compressed.nklog" 1
+cp "$OUT/seeds/log_reader_fuzz/raw.nklog" "$OUT/seeds/log_codec_fuzz/"
+
+failed=0
+for src in fuzz/*_fuzz.cpp; do
+  name=$(basename "$src" .cpp)
+  "$CXX" "${FLAGS[@]}" "${SAN[@]}" "$src" "${LIB_SRCS[@]}" -pthread -o "$OUT/$name"
+  mkdir -p "$OUT/corpus/$name"
+  echo "=== fuzz: $name for ${SECONDS_PER_TARGET}s"
+  if ! "$OUT/$name" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$OUT/artifacts/$name-" "$OUT/corpus/$name" "$OUT/seeds/$name" >"$OUT/$name.log" 2>&1; then
+    echo "fuzz.sh: $name FAILED; tail of $OUT/$name.log:"
+    tail -40 "$OUT/$name.log"
+    failed=1
+  else
+    grep -E "stat::number_of_executed_units|cov:" "$OUT/$name.log" | tail -2
+  fi
+done
+exit $failed
