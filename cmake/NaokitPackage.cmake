@@ -7,7 +7,7 @@ install(TARGETS ${_targets} EXPORT naokitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/naokit)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/naokit PATTERN "*.py" EXCLUDE)
 # naokit_build_flags and naokit_urdfdom are build-only helpers; the package re-creates the latter.
 install(TARGETS naokit_build_flags naokit_urdfdom EXPORT naokitTargets)
 
