@@ -39,6 +39,12 @@ option(NAOKIT_HOST_TOOLS "Build the host-only tools and libraries" ${_host_tools
 set(NAOKIT_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
   "Recorded Nao data (../shared/data); tests read it from here, never from copies")
 
+# 32-bit targets (the Geode): without 64-bit file offsets readdir() and stat() fail with EOVERFLOW
+# on large file systems, and logs over 2 GiB could not be written.
+if(CMAKE_SIZEOF_VOID_P EQUAL 4)
+  add_compile_definitions(_FILE_OFFSET_BITS=64)
+endif()
+
 include(NaokitWarnings)
 include(NaokitDependencies)
 

@@ -1,5 +1,5 @@
 naokit_add_gtest(log_tests SOURCES log_format_test.cpp log_damage_test.cpp LIBS naokit::core)
-# The naokit-log frame source for naovi's camera replay (include/naokit/log/frame_source.h).
+# naokit logs replayed through naovi's camera replay (naovi/camera/log_source.h).
 naokit_add_gtest(log_replay_tests SOURCES log_replay_test.cpp LIBS naokit::core naokit::naovi)
 
 # `naokit log` end to end on the B-Human 2009 log (through the emulator in the cross build).

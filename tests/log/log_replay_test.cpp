@@ -1,15 +1,14 @@
-// A naokit log replayed through naovi's camera replay (frame_source.h): frames, times, cameras exact.
+// A naokit log replayed through naovi's camera replay (naovi/camera/log_source.h): frames, times, cameras exact.
 #include <gtest/gtest.h>
 
 #include <cstring>
 
 #include "log_test_util.h"
-#include "naokit/log/frame_source.h"
+#include "naovi/camera/replay.h"
 
 using namespace naokit::log;
 
 TEST(LogFrameSource, ALogReplaysThroughTheReplayCameraExactly) {
-  registerLogFrameSource();
   for (bool compress : {false, true}) {
     const std::string path = logtest::tempPath(compress ? "fsz" : "fs");
     std::vector<std::vector<std::uint8_t>> frames;

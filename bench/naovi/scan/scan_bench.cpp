@@ -1,0 +1,151 @@
+// Scanline segmentation against full-image classification, and runs + blobs against a CMVision-style
+// classify / run-length / connected-components baseline, on one rendered QVGA frame (V3 camera, 0.5 m
+// high, looking down the field at the ball, a robot and the yellow goal). All timings are compared as
+// ratios within one run (docs/vision.md lists the figures).
+//
+//   BM_FullClassify          BitLut::classify of the whole frame (the colour stage's fast path)
+//   BM_FullClassifyPerPixel  the same through the per-pixel classifier the scanlines use
+//   BM_FieldBoundary         the field boundary alone
+//   BM_ScanPipeline          horizon + field boundary (9 scanlines, RANSAC) + two-level scanline runs
+//   BM_ScanRunsBlobs         BM_ScanPipeline + blobs of the runs
+//   BM_CmvisionBaseline      full classify + row run-length encoding + connected components + regions
+//   BM_Grid4                 grid segmentation, every 4th pixel of every 4th row (table 8.1)
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "naovi/color/lut.h"
+#include "naovi/render/renderer.h"
+#include "naovi/scan/scanlines.h"
+
+namespace {
+
+using namespace naovi;
+
+struct Fixture {
+  geometry::CameraModel camera;
+  Image image;
+  render::Truth truth;
+  color::BitLut lut;
+  Fixture()
+      : camera(geometry::Intrinsics::naoV3(320, 240), geometry::cameraPose(Eigen::Vector3d(0.05, 0, 0.5), 0.05, 0.22)) {
+    render::Scene s;
+    s.observer = Eigen::Vector3d(0.8, 0.2, 0.0);
+    s.ball = Eigen::Vector2d(1.9, 0.1);
+    s.robots.push_back({Eigen::Vector2d(2.4, -0.5), render::RobotBlue});
+    s.effects.noiseSigma = 2;
+    s.effects.blurPasses = 1;
+    render::renderScene(s, camera, image, truth);
+    // Boxes around the renderer's class colours (a stand-in for a calibrated LUT: same table size,
+    // same cost per pixel).
+    lut.setBox(lut.findClass("green"), 40, 160, 80, 120, 65, 105);
+    lut.setBox(lut.findClass("white"), 170, 255, 110, 150, 105, 150);
+    lut.setBox(lut.findClass("orange"), 60, 220, 0, 80, 170, 255);
+    lut.setBox(lut.findClass("yellow"), 140, 255, 0, 60, 120, 180);
+    lut.setBox(lut.findClass("blue"), 40, 130, 170, 230, 70, 115);
+    lut.setBox(lut.findClass("red"), 40, 130, 90, 120, 190, 240);
+    lut.setBox(lut.findClass("robotblue"), 30, 100, 160, 200, 95, 125);
+  }
+};
+Fixture& fx() {
+  static Fixture f;
+  return f;
+}
+
+void BM_FullClassify(benchmark::State& st) {
+  Fixture& f = fx();
+  std::vector<std::uint8_t> out(320 * 240);
+  for (auto _ : st) {
+    f.lut.classify(f.image.view(), out.data(), 320);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_FullClassify);
+
+void BM_FullClassifyPerPixel(benchmark::State& st) {
+  Fixture& f = fx();
+  std::vector<std::uint8_t> out(320 * 240);
+  const auto cls = scan::lutClassifier(f.lut);
+  for (auto _ : st) {
+    scan::classifyImage(f.image.view(), cls, out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_FullClassifyPerPixel);
+
+// Arguments: spacing below the boundary, spacing above it, rows between samples.
+scan::ScanlineConfig config(const benchmark::State& st) {
+  return scan::ScanlineConfig{static_cast<int>(st.range(0)), static_cast<int>(st.range(1)),
+                              static_cast<int>(st.range(2))};
+}
+
+// The field boundary alone (9 scanlines from the horizon, RANSAC, goal limit).
+void BM_FieldBoundary(benchmark::State& st) {
+  Fixture& f = fx();
+  const auto cls = scan::lutClassifier(f.lut);
+  for (auto _ : st) {
+    const scan::FieldBoundary fb = scan::findFieldBoundary(f.image.view(), f.camera, cls);
+    benchmark::DoNotOptimize(fb.ransac);
+  }
+}
+BENCHMARK(BM_FieldBoundary);
+
+void BM_ScanPipeline(benchmark::State& st) {
+  Fixture& f = fx();
+  const auto cls = scan::lutClassifier(f.lut);
+  scan::ScanlineSegmenter seg(320, 240, config(st));
+  for (auto _ : st) {
+    const geometry::Horizon h = f.camera.horizon();
+    benchmark::DoNotOptimize(h);
+    const scan::FieldBoundary fb = scan::findFieldBoundary(f.image.view(), f.camera, cls);
+    seg.segment(f.image.view(), fb, cls);
+    benchmark::DoNotOptimize(seg.runCount());
+  }
+  st.counters["runs"] = seg.runCount();
+  st.counters["samples"] = static_cast<double>(seg.samples());
+}
+BENCHMARK(BM_ScanPipeline)->Args({4, 16, 1})->Args({4, 16, 2})->Args({8, 16, 2});
+
+void BM_ScanRunsBlobs(benchmark::State& st) {
+  Fixture& f = fx();
+  const auto cls = scan::lutClassifier(f.lut);
+  scan::ScanlineSegmenter seg(320, 240, config(st));
+  for (auto _ : st) {
+    const scan::FieldBoundary fb = scan::findFieldBoundary(f.image.view(), f.camera, cls);
+    seg.segment(f.image.view(), fb, cls);
+    seg.makeBlobs(1);
+    benchmark::DoNotOptimize(seg.blobCount());
+  }
+  st.counters["blobs"] = seg.blobCount();
+}
+BENCHMARK(BM_ScanRunsBlobs)->Args({4, 16, 1})->Args({4, 16, 2})->Args({8, 16, 2});
+
+void BM_CmvisionBaseline(benchmark::State& st) {
+  Fixture& f = fx();
+  std::vector<std::uint8_t> out(320 * 240);
+  scan::RunLengthSegmenter rle(320, 240);
+  for (auto _ : st) {
+    f.lut.classify(f.image.view(), out.data(), 320);
+    rle.segment(out.data());
+    rle.makeBlobs(1);
+    benchmark::DoNotOptimize(rle.blobCount());
+  }
+  st.counters["runs"] = rle.runCount();
+  st.counters["blobs"] = rle.blobCount();
+}
+BENCHMARK(BM_CmvisionBaseline);
+
+void BM_Grid4(benchmark::State& st) {
+  Fixture& f = fx();
+  const auto cls = scan::lutClassifier(f.lut);
+  scan::GridSegmenter grid(320, 240, 4);
+  for (auto _ : st) {
+    grid.segment(f.image.view(), cls);
+    benchmark::DoNotOptimize(grid.runCount());
+  }
+}
+BENCHMARK(BM_Grid4);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,93 @@
+// What the scan stage needs from a colour classifier: a callable  cls(image, u, v) -> class index
+// (0 = no class, else the 1-based index of the class in the LUT). Scan code takes it as a template
+// parameter so that the call inlines in the hot loops. Two adapters: one over any LUT type with
+// classIndex(y, u, v) (include/naovi/color/lut.h), one over a per-pixel class map (the renderer's
+// exact truth, for tests that must not depend on a calibration). A classifier declares
+// `static constexpr bool kFromYuv`: true when it also has yuv(y, u, v) (then the scan loops read the
+// bytes through a pointer walk down the column).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "naovi/image.h"
+
+namespace naovi::scan {
+
+using ClassIndex = std::uint8_t;
+
+template <class Lut>
+struct LutClassifier {
+  const Lut* lut;
+  // Classifiers that work on the pixel's bytes say so: the scan loops then walk a byte pointer down
+  // the column instead of addressing every sample through the view.
+  static constexpr bool kFromYuv = true;
+  ClassIndex yuv(std::uint8_t y, std::uint8_t u, std::uint8_t v) const {
+    return static_cast<ClassIndex>(lut->classIndex(y, u, v));
+  }
+  ClassIndex operator()(const ImageView& img, int u, int v) const {
+    return yuv(img.y(u, v), img.cb(u, v), img.cr(u, v));
+  }
+};
+template <class Lut>
+LutClassifier<Lut> lutClassifier(const Lut& lut) {
+  return LutClassifier<Lut>{&lut};
+}
+
+// Classes from a map of one byte per luma sample (row-major, `stride` bytes a row).
+struct ClassMapClassifier {
+  static constexpr bool kFromYuv = false;
+  const std::uint8_t* classes;
+  int stride;
+  ClassIndex operator()(const ImageView&, int u, int v) const { return classes[v * stride + u]; }
+};
+
+// Walks one column of an image downwards, `step` rows at a time, classifying each sample.
+template <class Classifier, bool FromYuv = Classifier::kFromYuv>
+class ColumnWalker {
+ public:
+  ColumnWalker(const ImageView& img, const Classifier& cls, int u, int step)
+      : img_(img), cls_(cls), u_(u), step_(step) {}
+  ClassIndex at(int v) const { return cls_(img_, u_, v); }
+  // Samples rows v0, v0 + step, ... below vEnd; f(v, cls) for each.
+  template <class F>
+  void walk(int v0, int vEnd, F&& f) const {
+    for (int v = v0; v < vEnd; v += step_)
+      if (!f(v, cls_(img_, u_, v))) return;
+  }
+
+ private:
+  const ImageView& img_;
+  const Classifier& cls_;
+  int u_, step_;
+};
+
+template <class Classifier>
+class ColumnWalker<Classifier, true> {
+ public:
+  ColumnWalker(const ImageView& img, const Classifier& cls, int u, int step) : img_(img), cls_(cls), step_(step) {
+    const bool yuyv = img.format == PixelFormat::YUYV;
+    yOff_ = 2 * u + (yuyv ? 0 : 1);
+    cbOff_ = 4 * (u / 2) + (yuyv ? 1 : 0);
+    crOff_ = 4 * (u / 2) + (yuyv ? 3 : 2);
+  }
+  ClassIndex at(int v) const {
+    const std::uint8_t* p = img_.row(v);
+    return cls_.yuv(p[yOff_], p[cbOff_], p[crOff_]);
+  }
+  template <class F>
+  void walk(int v0, int vEnd, F&& f) const {
+    const std::ptrdiff_t inc = static_cast<std::ptrdiff_t>(img_.stride) * step_;
+    const std::uint8_t* p = img_.row(v0);
+    for (int v = v0; v < vEnd; v += step_, p += inc)
+      if (!f(v, cls_.yuv(p[yOff_], p[cbOff_], p[crOff_]))) return;
+  }
+
+ private:
+  const ImageView& img_;
+  const Classifier& cls_;
+  int step_;
+  int yOff_, cbOff_, crOff_;
+};
+
+}  // namespace naovi::scan

@@ -1,0 +1,3 @@
+naokit_add_gtest(naovi_render_test
+  SOURCES render_test.cpp
+  LIBS naokit::naovi)

@@ -1,0 +1,199 @@
+#include "naovi/scan/field_boundary.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "naovi/color/lut.h"
+#include "scene_fixture.h"
+
+namespace naovi::scan {
+namespace {
+
+using testing::naoCamera;
+using testing::Rendered;
+using testing::renderFrame;
+
+ClassMapClassifier exact(const Rendered& r) { return ClassMapClassifier{r.truth.classes.data(), r.truth.width}; }
+
+// Largest distance (rows) between the boundary model and the truth over all columns with truth.
+double maxError(const FieldBoundary& fb, const render::Truth& t) {
+  double worst = 0;
+  for (int u = 0; u < t.width; ++u) {
+    if (t.fieldBoundary[u] < 0) continue;
+    worst = std::max(worst, std::abs(fb.at(u + 0.5) - t.fieldBoundary[u]));
+  }
+  return worst;
+}
+
+render::Scene plainScene(double x, double y, double heading) {
+  render::Scene s;
+  s.observer = Eigen::Vector3d(x, y, heading);
+  s.hasBall = false;
+  s.showGoals = false;
+  return s;
+}
+
+// Poses that see one straight carpet edge (no field corner in view).
+struct Pose {
+  double x, y, heading, yaw, pitch, roll;
+};
+const Pose kStraightEdge[] = {
+    {1.5, 0.0, 0.0, 0.0, 0.15, 0.0},  {0.5, 0.5, 0.3, -0.2, 0.1, 0.05}, {-1.0, 1.0, 1.57, 0.0, 0.2, -0.08},
+    {2.0, -1.0, 0.0, 0.3, 0.05, 0.0}, {0.0, 0.0, 3.1, 0.1, 0.12, 0.1},
+};
+
+TEST(FieldBoundary, WithinTwoPixelsOfTruthOnRenderedFrames) {
+  for (const Pose& p : kStraightEdge) {
+    const Rendered r = renderFrame(plainScene(p.x, p.y, p.heading), naoCamera(p.yaw, p.pitch, p.roll));
+    for (auto model : {FieldBoundaryConfig::Model::Regression, FieldBoundaryConfig::Model::Ransac,
+                       FieldBoundaryConfig::Model::Representative}) {
+      FieldBoundaryConfig cfg;
+      cfg.model = model;
+      const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+      ASSERT_EQ(fb.status, FieldBoundary::Status::Found) << p.x << "," << p.y;
+      EXPECT_EQ(fb.found, 9);
+      const int withTruth = static_cast<int>(
+          std::count_if(r.truth.fieldBoundary.begin(), r.truth.fieldBoundary.end(), [](int v) { return v > 0; }));
+      EXPECT_EQ(withTruth, r.truth.width) << "pose must see the carpet edge in every column";
+      EXPECT_LE(maxError(fb, r.truth), 2.0) << "pose " << p.x << "," << p.y << " model " << static_cast<int>(model);
+    }
+  }
+}
+
+// A robot in front of the carpet edge hides it on one scanline: RANSAC rejects that point, the plain
+// regression is pulled off by it.
+TEST(FieldBoundary, RansacRejectsAnOccluder) {
+  render::Scene s = plainScene(1.5, 0.0, 0.0);
+  const auto cam = naoCamera(0.0, 0.15);
+  // Put a robot on the ray of the middle scanline (u = 160.5 of 320), 1.2 m ahead.
+  const auto g = cam.imageToGround(160.5, 200);
+  ASSERT_TRUE(g);
+  const Eigen::Vector2d dir = (*g - Eigen::Vector2d(0.05, 0)).normalized();
+  s.robots.push_back({Eigen::Vector2d(1.5, 0) + 1.2 * dir, render::Red});
+  const Rendered r = renderFrame(s, cam);
+  FieldBoundaryConfig cfg;
+  cfg.model = FieldBoundaryConfig::Model::Regression;
+  const FieldBoundary reg = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+  cfg.model = FieldBoundaryConfig::Model::Ransac;
+  const FieldBoundary ran = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+  ASSERT_EQ(ran.status, FieldBoundary::Status::Found);
+  EXPECT_FALSE(ran.inlier[4]) << "the occluded middle scanline must be an outlier";
+  EXPECT_GT(ran.v[4], r.truth.fieldBoundary[ran.u[4]] + 10) << "the robot must hide the edge on that scanline";
+  EXPECT_LE(maxError(ran, r.truth), 2.0);
+  EXPECT_GT(maxError(reg, r.truth), 2.0);
+}
+
+// The representative variant follows a field corner (polyline), where one line cannot.
+TEST(FieldBoundary, RepresentativesFollowACorner) {
+  // Facing the carpet corner (3.7, 2.7) from the centre.
+  const Rendered r = renderFrame(plainScene(1.0, 0.5, std::atan2(2.2, 2.7)), naoCamera(0.0, 0.12));
+  FieldBoundaryConfig cfg;
+  cfg.model = FieldBoundaryConfig::Model::Representative;
+  const FieldBoundary rep = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+  ASSERT_EQ(rep.status, FieldBoundary::Status::Found);
+  ASSERT_EQ(rep.regions, 3);
+  for (int i = 0; i < rep.regions; ++i) {
+    const int u = static_cast<int>(rep.repU[i]);
+    EXPECT_NEAR(rep.repV[i], r.truth.fieldBoundary[u], 2.5) << "region " << i;
+  }
+  cfg.model = FieldBoundaryConfig::Model::Regression;
+  const FieldBoundary reg = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+  // The corner is the highest point of the boundary: a single line misses it by more.
+  EXPECT_GT(maxError(reg, r.truth), 2.0);
+}
+
+// The goal-height limit passes through the tops of the goal posts, which stand on the goal line.
+TEST(FieldBoundary, GoalLimitThroughPostTops) {
+  render::Scene s = plainScene(1.0, 0.0, 0.0);
+  s.showGoals = true;
+  const Rendered r = renderFrame(s, naoCamera(0.0, 0.05));
+  const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact(r));
+  ASSERT_EQ(fb.status, FieldBoundary::Status::Found);
+  int checked = 0;
+  for (const auto& o : r.truth.objects) {
+    if (o.kind != "post" || o.visiblePixels == 0) continue;
+    const double u = o.imageTop.x();
+    if (u < 0 || u >= r.truth.width) continue;
+    ++checked;
+    EXPECT_NEAR(fb.limit.at(u, fb.width), o.imageTop.y(), 2.0);
+    EXPECT_LT(fb.limitAt(u), fb.at(u));
+  }
+  EXPECT_EQ(checked, 2);
+}
+
+TEST(FieldBoundary, BadInputAndEmptyResults) {
+  const Rendered r = renderFrame(plainScene(1.5, 0, 0), naoCamera(0, 0.15));
+  // Wrong size: the image does not match the camera model.
+  const auto small = naoCamera(0, 0.15, 0, 160, 120);
+  EXPECT_THROW(findFieldBoundary(r.image.view(), small, exact(r)), std::invalid_argument);
+  ImageView broken = r.image.view();
+  broken.width = 319;
+  EXPECT_THROW(findFieldBoundary(broken, r.camera, exact(r)), std::invalid_argument);
+  FieldBoundaryConfig bad;
+  bad.scanlines = 1;
+  EXPECT_THROW(findFieldBoundary(r.image.view(), r.camera, exact(r), bad), std::invalid_argument);
+  bad = {};
+  bad.regions = 10;
+  EXPECT_THROW(findFieldBoundary(r.image.view(), r.camera, exact(r), bad), std::invalid_argument);
+
+  // Looking at the sky: no ground, boundary at the bottom.
+  const Rendered sky = renderFrame(plainScene(0, 0, 0), naoCamera(0, -0.7));
+  FieldBoundary fb = findFieldBoundary(sky.image.view(), sky.camera, exact(sky));
+  EXPECT_EQ(fb.status, FieldBoundary::Status::NoGround);
+  EXPECT_EQ(fb.at(100), sky.truth.height);
+  EXPECT_EQ(fb.limitAt(100), sky.truth.height);
+  // No green at all.
+  render::Scene none = plainScene(0, 0, 0);
+  none.showCarpet = false;
+  const Rendered ng = renderFrame(none, naoCamera(0, 0.3));
+  fb = findFieldBoundary(ng.image.view(), ng.camera, exact(ng));
+  EXPECT_EQ(fb.status, FieldBoundary::Status::NoGreen);
+  EXPECT_EQ(fb.found, 0);
+  EXPECT_EQ(fb.at(5), ng.truth.height);
+}
+
+// The colour helper's BitLut with boxes around the renderer's class colours, on frames with noise,
+// blur and changed light: the boundary still within 2 px, with the LUT's own class indices (the 2009
+// order, the same as the renderer's).
+TEST(FieldBoundary, WithABitLutOnNoisyFrames) {
+  color::BitLut lut;
+  ASSERT_EQ(lut.findClass("green"), render::Green);
+  lut.setBox(lut.findClass("green"), 40, 160, 80, 120, 65, 105);
+  lut.setBox(lut.findClass("white"), 170, 255, 110, 150, 105, 150);
+  for (const Pose& p : kStraightEdge) {
+    render::Scene s = plainScene(p.x, p.y, p.heading);
+    s.effects.noiseSigma = 3;
+    s.effects.blurPasses = 1;
+    s.lighting.gain = 0.85;
+    const Rendered r = renderFrame(s, naoCamera(p.yaw, p.pitch, p.roll));
+    const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, lutClassifier(lut));
+    ASSERT_EQ(fb.status, FieldBoundary::Status::Found);
+    EXPECT_LE(maxError(fb, r.truth), 2.0) << "pose " << p.x << "," << p.y;
+  }
+}
+
+TEST(FieldBoundary, FitOnGivenPoints) {
+  FieldBoundary fb;
+  fb.width = 320;
+  fb.height = 240;
+  fb.scanlines = 9;
+  for (int i = 0; i < 9; ++i) {
+    fb.u[i] = 20 + 35 * i;
+    fb.v[i] = static_cast<int>(std::lround(50 + 0.25 * (fb.u[i] + 0.5)));
+  }
+  fb.v[2] = 200;  // an outlier
+  fb.v[7] = -1;   // not found
+  FieldBoundaryConfig cfg;
+  fitFieldBoundary(fb, cfg, nullptr);
+  EXPECT_EQ(fb.status, FieldBoundary::Status::Found);
+  EXPECT_EQ(fb.found, 8);
+  EXPECT_FALSE(fb.inlier[2]);
+  EXPECT_NEAR(fb.ransac.vLeft, 50, 0.6);
+  EXPECT_NEAR(fb.ransac.vRight, 50 + 0.25 * 320, 0.6);
+  EXPECT_GT(std::abs(fb.regression.vLeft - 50), 5);
+}
+
+}  // namespace
+}  // namespace naovi::scan
