@@ -11,7 +11,7 @@ OUT=build/fuzz
 mkdir -p "$OUT/artifacts"
 command -v "$CXX" >/dev/null || { echo "fuzz.sh: $CXX not found (Debian: clang-14, libclang-rt-14-dev)"; exit 1; }
 
-LIB_SRCS=(src/common/log/*.cpp src/common/value.cpp src/common/clock.cpp)
+LIB_SRCS=(src/common/log/*.cpp src/common/value.cpp src/common/value_codec.cpp src/common/clock.cpp)
 FLAGS=(-std=c++17 -O1 -g -Iinclude -fno-omit-frame-pointer)
 SAN=(-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 

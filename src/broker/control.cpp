@@ -1,5 +1,7 @@
 #include "naokit/broker/control.h"
 
+#include "naokit/value_codec.h"
+
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -35,74 +37,6 @@ std::uint32_t get32(const std::vector<std::uint8_t>& in, std::size_t& off) {
   return v;
 }
 
-void need(const std::vector<std::uint8_t>& in, std::size_t off, std::uint64_t n) {
-  if (off > in.size() || in.size() - off < n)
-    throw ControlError("control message truncated at byte " + std::to_string(off) + " (need " + std::to_string(n) +
-                       " bytes, " + std::to_string(in.size() - std::min(off, in.size())) + " left)");
-}
-
-void putFloat(std::vector<std::uint8_t>& out, float f) {
-  std::uint32_t u;
-  std::memcpy(&u, &f, 4);
-  put32(out, u);
-}
-
-float getFloat(const std::vector<std::uint8_t>& in, std::size_t& off) {
-  std::uint32_t u = get32(in, off);
-  float f;
-  std::memcpy(&f, &u, 4);
-  return f;
-}
-
-Value decodeAt(const std::vector<std::uint8_t>& in, std::size_t& off, int depth) {
-  if (depth > 32) throw ControlError("control message nested too deeply at byte " + std::to_string(off));
-  need(in, off, 1);
-  std::size_t at = off;
-  std::uint8_t t = in[off++];
-  switch (static_cast<ValueType>(t)) {
-    case ValueType::None:
-      return Value();
-    case ValueType::Bool:
-      need(in, off, 1);
-      return Value(in[off++] != 0);
-    case ValueType::Int:
-      return Value(static_cast<int>(static_cast<std::int32_t>(get32(in, off))));
-    case ValueType::Float:
-      return Value(getFloat(in, off));
-    case ValueType::String: {
-      std::uint32_t n = get32(in, off);
-      need(in, off, n);
-      std::string s(reinterpret_cast<const char*>(in.data() + off), n);
-      off += n;
-      return Value(std::move(s));
-    }
-    case ValueType::FloatVector: {
-      std::uint32_t n = get32(in, off);
-      need(in, off, std::uint64_t(n) * 4);
-      std::vector<float> v(n);
-      for (auto& f : v) f = getFloat(in, off);
-      return Value(std::move(v));
-    }
-    case ValueType::Binary: {
-      std::uint32_t n = get32(in, off);
-      need(in, off, n);
-      Binary b;
-      b.bytes.assign(in.begin() + static_cast<std::ptrdiff_t>(off), in.begin() + static_cast<std::ptrdiff_t>(off + n));
-      off += n;
-      return Value(std::move(b));
-    }
-    case ValueType::List: {
-      std::uint32_t n = get32(in, off);
-      need(in, off, n);  // every element takes at least one byte
-      Value::List l;
-      l.reserve(n);
-      for (std::uint32_t i = 0; i < n; ++i) l.push_back(decodeAt(in, off, depth + 1));
-      return Value(std::move(l));
-    }
-  }
-  throw ControlError("control message: unknown value type " + std::to_string(t) + " at byte " + std::to_string(at));
-}
-
 int connectTo(const std::string& instance) {
   std::string path = controlSocketPath(instance);
   sockaddr_un addr{};
@@ -122,40 +56,13 @@ int connectTo(const std::string& instance) {
 
 }  // namespace
 
-void encodeValue(const Value& v, std::vector<std::uint8_t>& out) {
-  out.push_back(static_cast<std::uint8_t>(v.type()));
-  switch (v.type()) {
-    case ValueType::None:
-      break;
-    case ValueType::Bool:
-      out.push_back(v.asBool() ? 1 : 0);
-      break;
-    case ValueType::Int:
-      put32(out, static_cast<std::uint32_t>(v.asInt()));
-      break;
-    case ValueType::Float:
-      putFloat(out, v.asFloat());
-      break;
-    case ValueType::String:
-      put32(out, static_cast<std::uint32_t>(v.asString().size()));
-      out.insert(out.end(), v.asString().begin(), v.asString().end());
-      break;
-    case ValueType::FloatVector:
-      put32(out, static_cast<std::uint32_t>(v.asFloatVector().size()));
-      for (float f : v.asFloatVector()) putFloat(out, f);
-      break;
-    case ValueType::Binary:
-      put32(out, static_cast<std::uint32_t>(v.asBinary().bytes.size()));
-      out.insert(out.end(), v.asBinary().bytes.begin(), v.asBinary().bytes.end());
-      break;
-    case ValueType::List:
-      put32(out, static_cast<std::uint32_t>(v.asList().size()));
-      for (const auto& e : v.asList()) encodeValue(e, out);
-      break;
+Value decodeValue(const std::vector<std::uint8_t>& in, std::size_t& offset) {
+  try {
+    return naokit::decodeValue(in.data(), in.size(), offset);
+  } catch (const ValueCodecError& e) {
+    throw ControlError(std::string("control message: ") + e.what());
   }
 }
-
-Value decodeValue(const std::vector<std::uint8_t>& in, std::size_t& offset) { return decodeAt(in, offset, 0); }
 
 namespace control {
 

@@ -35,7 +35,7 @@ TEST(BrokerControl, MalformedMessagesNameTheByteOffset) {
     naokit::decodeValue(bytes, off);
     FAIL() << "no error";
   } catch (const ControlError& e) {
-    EXPECT_STREQ(e.what(), "control message truncated at byte 5 (need 6 bytes, 4 left)");
+    EXPECT_STREQ(e.what(), "control message: length 6 exceeds the 4 bytes left at byte 1");
   }
   std::vector<std::uint8_t> unknown{42};
   off = 0;

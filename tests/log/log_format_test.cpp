@@ -56,11 +56,11 @@ TEST(LogValue, EncodesEveryTypeAndRoundTrips) {
                                       naokit::Value(naokit::Binary{{0, 255, 7}}),
                                       naokit::Value(naokit::Value::List{naokit::Value(1)})});
   std::vector<std::uint8_t> b;
-  encodeValue(b, v);
+  naokit::encodeValue(v, b);
   EXPECT_EQ(decodeValue(b.data(), b.size()), v);
   // Int -7 is type tag 2 then int32 little endian.
   std::vector<std::uint8_t> i;
-  encodeValue(i, naokit::Value(-7));
+  naokit::encodeValue(naokit::Value(-7), i);
   EXPECT_EQ(i, (std::vector<std::uint8_t>{2, 0xF9, 0xFF, 0xFF, 0xFF}));
 }
 
@@ -72,7 +72,9 @@ TEST(LogValue, MalformedBytesThrowWithTheOffset) {
     decodeValue(cutString, sizeof cutString);
     FAIL();
   } catch (const LogError& e) {
-    EXPECT_NE(std::string(e.what()).find("byte 5"), std::string::npos) << e.what();
+    // The length prefix at byte 1 promises 10 bytes where 1 is left.
+    EXPECT_NE(std::string(e.what()).find("length 10 exceeds the 1 bytes left at byte 1"), std::string::npos)
+        << e.what();
   }
   const std::uint8_t hugeList[] = {7, 0xFF, 0xFF, 0xFF, 0xFF};
   EXPECT_THROW(decodeValue(hugeList, sizeof hugeList), LogError);

@@ -8,10 +8,10 @@
 #include "naokit/memory/memory.h"
 
 using naokit::Binary;
+using naokit::encodeValue;
 using naokit::MemoryError;
 using naokit::Value;
 using naokit::memory_detail::decodeValue;
-using naokit::memory_detail::encodeValue;
 using naokit::test::messageOf;
 
 namespace {
@@ -37,18 +37,22 @@ TEST(Codec, RoundTripsNestedValues) {
 }
 
 TEST(Codec, MalformedInputNamesKeyAndOffset) {
-  EXPECT_EQ(messageOf<MemoryError>([&] { dec({}); }), "key 'K': malformed list value at byte 0: truncated");
-  EXPECT_EQ(messageOf<MemoryError>([&] { dec({9}); }), "key 'K': malformed list value at byte 0: unknown type byte 9");
+  EXPECT_EQ(messageOf<MemoryError>([&] { dec({}); }),
+            "key 'K': malformed list value at byte 0: truncated: 1 bytes needed, 0 left");
+  EXPECT_EQ(messageOf<MemoryError>([&] { dec({9}); }), "key 'K': malformed list value at byte 0: unknown value type 9");
   EXPECT_EQ(messageOf<MemoryError>([&] { dec({1, 2}); }), "key 'K': malformed list value at byte 1: bool byte 2");
-  EXPECT_EQ(messageOf<MemoryError>([&] { dec({2, 1, 0}); }), "key 'K': malformed list value at byte 1: truncated");
+  EXPECT_EQ(messageOf<MemoryError>([&] {
+              dec({2, 1, 0});
+            }),
+            "key 'K': malformed list value at byte 1: truncated: 4 bytes needed, 2 left");
   EXPECT_EQ(messageOf<MemoryError>([&] {
               dec({4, 5, 0, 0, 0, 'a'});
             }),
-            "key 'K': malformed list value at byte 1: length 5 exceeds the remaining bytes");
+            "key 'K': malformed list value at byte 1: length 5 exceeds the 1 bytes left");
   EXPECT_EQ(messageOf<MemoryError>([&] {
               dec({7, 0xff, 0xff, 0xff, 0xff});
             }),
-            "key 'K': malformed list value at byte 1: length 4294967295 exceeds the remaining bytes");
+            "key 'K': malformed list value at byte 1: length 4294967295 exceeds the 0 bytes left");
   EXPECT_EQ(messageOf<MemoryError>([&] {
               dec({0, 0});
             }),

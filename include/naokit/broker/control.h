@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "naokit/value.h"
+#include "naokit/value_codec.h"
 
 namespace naokit {
 
@@ -20,9 +21,8 @@ class ControlError : public std::runtime_error {
 
 std::string controlSocketPath(const std::string& instance);
 
-// Value <-> bytes (little-endian, floats as IEEE-754 binary32). decode throws ControlError naming
-// the byte offset of a truncated or malformed message.
-void encodeValue(const Value& v, std::vector<std::uint8_t>& out);
+// Values travel in naokit's one Value encoding (naokit/value_codec.h); this overload throws
+// ControlError naming the byte offset of a truncated or malformed message.
 Value decodeValue(const std::vector<std::uint8_t>& in, std::size_t& offset);
 
 class ControlClient {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "naokit/value.h"
+#include "naokit/value_codec.h"
 
 namespace naokit::log {
 
@@ -121,7 +122,7 @@ void encode(std::vector<std::uint8_t>& out, const FsrRecord& r);
 void encode(std::vector<std::uint8_t>& out, const SonarRecord& r);
 void encode(std::vector<std::uint8_t>& out, const TouchRecord& r);
 void encode(std::vector<std::uint8_t>& out, const BatteryRecord& r);
-void encodeValue(std::vector<std::uint8_t>& out, const naokit::Value& v);
+// Value records: naokit::encodeValue (naokit/value_codec.h).
 
 // Decoders throw LogError (naming the record type and the offset inside the data) on a wrong size
 // or malformed content.

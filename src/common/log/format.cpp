@@ -1,5 +1,7 @@
 #include "naokit/log/format.h"
 
+#include "naokit/value_codec.h"
+
 #include <cstring>
 
 #include "naokit/log/bytes.h"
@@ -118,39 +120,6 @@ void encode(std::vector<std::uint8_t>& out, const BatteryRecord& r) {
   putU32(out, r.status);
 }
 
-void encodeValue(std::vector<std::uint8_t>& out, const naokit::Value& v) {
-  putU8(out, static_cast<std::uint8_t>(v.type()));
-  switch (v.type()) {
-    case ValueType::None:
-      break;
-    case ValueType::Bool:
-      putU8(out, v.asBool() ? 1 : 0);
-      break;
-    case ValueType::Int:
-      putI32(out, v.asInt());
-      break;
-    case ValueType::Float:
-      putF32(out, v.asFloat());
-      break;
-    case ValueType::String:
-      putU32(out, static_cast<std::uint32_t>(v.asString().size()));
-      out.insert(out.end(), v.asString().begin(), v.asString().end());
-      break;
-    case ValueType::FloatVector:
-      putU32(out, static_cast<std::uint32_t>(v.asFloatVector().size()));
-      for (float f : v.asFloatVector()) putF32(out, f);
-      break;
-    case ValueType::Binary:
-      putU32(out, static_cast<std::uint32_t>(v.asBinary().bytes.size()));
-      out.insert(out.end(), v.asBinary().bytes.begin(), v.asBinary().bytes.end());
-      break;
-    case ValueType::List:
-      putU32(out, static_cast<std::uint32_t>(v.asList().size()));
-      for (const auto& e : v.asList()) encodeValue(out, e);
-      break;
-  }
-}
-
 FrameHeader decodeFrameHeader(const std::uint8_t* p, std::size_t n) {
   ByteReader r(p, n, "frame");
   FrameHeader h;
@@ -241,64 +210,15 @@ BatteryRecord decodeBattery(const std::uint8_t* p, std::size_t n) {
   return s;
 }
 
-namespace {
-naokit::Value readValue(ByteReader& r, int depth) {
-  if (depth > 32) throw LogError("value: lists nested deeper than 32 at byte " + std::to_string(r.position()));
-  std::size_t at = r.position();
-  std::uint8_t t = r.u8();
-  switch (static_cast<ValueType>(t)) {
-    case ValueType::None:
-      return {};
-    case ValueType::Bool: {
-      std::uint8_t b = r.u8();
-      if (b > 1) throw LogError("value: bool byte " + std::to_string(b) + " at byte " + std::to_string(at + 1));
-      return naokit::Value(b == 1);
-    }
-    case ValueType::Int:
-      return naokit::Value(static_cast<int>(r.i32()));
-    case ValueType::Float:
-      return naokit::Value(r.f32());
-    case ValueType::String: {
-      std::uint32_t len = r.u32();
-      const std::uint8_t* s = r.bytes(len);
-      return naokit::Value(std::string(reinterpret_cast<const char*>(s), len));
-    }
-    case ValueType::FloatVector: {
-      std::uint32_t len = r.u32();
-      if (len > r.remaining() / 4)
-        throw LogError("value: float vector of " + std::to_string(len) + " elements runs past the record at byte " +
-                       std::to_string(at));
-      std::vector<float> f(len);
-      for (auto& x : f) x = r.f32();
-      return naokit::Value(std::move(f));
-    }
-    case ValueType::Binary: {
-      std::uint32_t len = r.u32();
-      const std::uint8_t* s = r.bytes(len);
-      return naokit::Value(naokit::Binary{std::vector<std::uint8_t>(s, s + len)});
-    }
-    case ValueType::List: {
-      std::uint32_t len = r.u32();
-      if (len > r.remaining())
-        throw LogError("value: list of " + std::to_string(len) + " elements runs past the record at byte " +
-                       std::to_string(at));
-      naokit::Value::List l;
-      l.reserve(len);
-      for (std::uint32_t i = 0; i < len; ++i) l.push_back(readValue(r, depth + 1));
-      return naokit::Value(std::move(l));
-    }
-  }
-  throw LogError("value: unknown type tag " + std::to_string(t) + " at byte " + std::to_string(at));
-}
-}  // namespace
-
 naokit::Value decodeValue(const std::uint8_t* p, std::size_t n) {
-  ByteReader r(p, n, "value");
-  naokit::Value v = readValue(r, 0);
-  if (r.remaining())
-    throw LogError("value: " + std::to_string(r.remaining()) + " trailing bytes at byte " +
-                   std::to_string(r.position()));
-  return v;
+  try {
+    std::size_t offset = 0;
+    naokit::Value v = naokit::decodeValue(p, n, offset);
+    if (offset != n) throw ValueCodecError(std::to_string(n - offset) + " trailing bytes", offset);
+    return v;
+  } catch (const ValueCodecError& e) {
+    throw LogError(std::string("value: ") + e.what());
+  }
 }
 
 }  // namespace naokit::log

@@ -226,7 +226,7 @@ NAOKIT_LOG_WRITE(BatteryRecord, Battery)
 bool LogWriter::write(std::uint16_t stream, std::int64_t t, const naokit::Value& v) {
   std::lock_guard<std::mutex> lock(appendMu_);
   scratch_.clear();
-  encodeValue(scratch_, v);
+  naokit::encodeValue(v, scratch_);
   return append(stream, StreamType::Value, t, scratch_.data(), scratch_.size(), nullptr, 0);
 }
 
