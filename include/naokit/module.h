@@ -24,7 +24,7 @@ class Proxy;
 
 // Bumped whenever Module, ModuleDescriptor or anything a module library compiles in changes layout.
 // The broker refuses a library whose descriptor carries another version.
-constexpr std::uint32_t kModuleAbiVersion = 1;
+constexpr std::uint32_t kModuleAbiVersion = 2;  // 2: inline blackboard handles (memory/detail/seqlock.h)
 
 // A bad parameter or declaration: names the module and the parameter (and the config file and line).
 class ModuleError : public std::runtime_error {

@@ -1,7 +1,7 @@
 # Blackboard tests: unit tests of the API, the handles, events and the list encoding, and
 # multi-process tests (torn values over a million writes, held frames, stale segments, attaching).
 naokit_add_gtest(memory_tests
-  SOURCES memory_test.cpp handles_test.cpp events_test.cpp codec_test.cpp process_test.cpp
+  SOURCES memory_test.cpp handles_test.cpp events_test.cpp codec_test.cpp process_test.cpp reserve_test.cpp
   LIBS naokit::core TIMEOUT 300)
 # codec_test.cpp reads the private list encoding (src/broker/memory/codec.h).
 target_include_directories(memory_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

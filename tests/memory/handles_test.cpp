@@ -133,7 +133,10 @@ TEST(Handles, FloatVectors) {
   EXPECT_EQ(r.get(), v);
   EXPECT_EQ(m->getData("Joints"), Value(v));
   EXPECT_EQ(messageOf<TypeError>([&] { w.write(v.data(), 25); }), "key 'Joints' holds 26 floats, cannot store 25");
-  EXPECT_EQ(messageOf<TypeError>([&] { r.read(out, 27); }), "key 'Joints' holds 26 floats, cannot read 27");
+  // A buffer of the wrong length, and the n that goes with it (the inline read copies n floats once
+  // n is checked; a 26-float buffer passed with n = 27 is a bug that GCC's -Warray-bounds reports).
+  float out27[27] = {};
+  EXPECT_EQ(messageOf<TypeError>([&] { r.read(out27, 27); }), "key 'Joints' holds 26 floats, cannot read 27");
   EXPECT_THROW(m->floatVectorWriter("Joints", 25, "Motion"), TypeError);
   EXPECT_THROW(m->floatVectorWriter("Joints", 26, "Vision"), KeyError);
   FloatVectorWriter again = m->floatVectorWriter("Joints", 26, "Motion");  // the same writer may have two

@@ -480,8 +480,8 @@ TEST(Processes, DamagedOrIncompatibleHeadersAreRefused) {
   auto* w = static_cast<std::uint32_t*>(p);
   w[1] = 99;  // layout version
   EXPECT_THAT(messageOf<MemoryError>([&] { Memory::attach(m->instance(), Memory::Access::ReadOnly); }),
-              HasSubstr("layout version 99, this program reads version 1"));
-  w[1] = 1;
+              HasSubstr("layout version 99, this program reads version 2"));
+  w[1] = 2;
   std::uint32_t size = w[6];
   w[6] = size + 4096;  // segment size
   EXPECT_THAT(messageOf<MemoryError>([&] { Memory::attach(m->instance(), Memory::Access::ReadOnly); }),

@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "naokit/clock.h"
+#include "naokit/memory/detail/seqlock.h"
 #include "naokit/value.h"
 
 namespace naokit {
@@ -57,6 +59,7 @@ struct Mapping;
 // The resolved position of one key in the segment (what a handle holds).
 struct Slot {
   Mapping* map = nullptr;
+  std::uint8_t* base = nullptr;  // map's first byte in this process (for the inline hot paths)
   std::uint32_t entry = 0;       // byte offset of the key's table entry
   std::uint32_t storage = 0;     // byte offset of its value storage
   std::uint32_t capacity = 0;    // payload capacity in bytes
@@ -64,6 +67,15 @@ struct Slot {
   std::uint32_t generation = 0;  // the entry's definition counter when resolved
   std::string key;
 };
+
+// The handles' errors, thrown out of line (the inline hot paths then need no stack frame for
+// building a message): a handle made by default, a handle whose key was removed or redefined, a
+// float vector of another length than the key's.
+[[noreturn, gnu::cold]] void throwEmptyHandle(const char* what);
+[[noreturn, gnu::cold]] void throwStaleHandle(const Slot& s);
+[[noreturn, gnu::cold]] void throwWrongCount(const Slot& s, std::size_t n, const char* verb);
+// FloatVectorReader::read's retries when a write was in progress or overlapped (with a backoff).
+bool readFloatsSlow(const Slot& s, float* out, std::size_t n, Stamp& stamp);
 }  // namespace memory_detail
 
 // Typed handles for bool, std::int32_t, float and std::string keys (seqlock values).
@@ -92,6 +104,9 @@ class Writer {
   Writer() = default;
   // Stores v with a new sequence number and the current time; returns the sequence number.
   std::uint64_t write(const T& v);
+  // The same with a time the caller gives (naokit::monotonicMicros time base), e.g. the log player
+  // replaying recorded times; the timestamp is stored as given (it need not increase).
+  std::uint64_t write(const T& v, std::int64_t timestamp_us);
   const std::string& key() const { return s_.key; }
   explicit operator bool() const { return s_.map != nullptr; }
 
@@ -114,7 +129,9 @@ class FloatVectorWriter {
  public:
   FloatVectorWriter() = default;
   // n must equal size(); otherwise TypeError naming the key and both sizes.
-  std::uint64_t write(const float* v, std::size_t n);
+  // write(v, n[, timestamp_us]) and FloatVectorReader::read(out, n) are inline (below): the
+  // seqlock steps are compiled into the caller, with n known there.
+  [[gnu::always_inline]] std::uint64_t write(const float* v, std::size_t n) { return write(v, n, monotonicMicros()); }
   std::uint64_t write(const std::vector<float>& v) { return write(v.data(), v.size()); }
   // With a timestamp the caller already has (the motion cycle's, naokit::monotonicMicros time):
   // saves reading the clock once more.
@@ -145,6 +162,37 @@ class FloatVectorReader {
   memory_detail::Slot s_;
 };
 
+// The float vector hot paths, inline. The same steps as every other seqlock value
+// (detail/seqlock.h); the payload copy is n x 4 bytes with the caller's n (checked equal to the
+// key's length, so it is the key's capacity and every value's size), which the compiler turns into
+// a few wide moves when n is a constant. always_inline: GCC otherwise keeps them out of line (a
+// local copy per program) once the copy is expanded.
+[[gnu::always_inline]] inline std::uint64_t FloatVectorWriter::write(const float* v, std::size_t n,
+                                                                     std::int64_t timestamp_us) {
+  std::uint8_t* base = s_.base;
+  if (__builtin_expect(!base, 0)) memory_detail::throwEmptyHandle("write");
+  if (__builtin_expect(n != size(), 0)) memory_detail::throwWrongCount(s_, n, "store");
+  if (__builtin_expect(!memory_detail::sameGeneration(base, s_.entry, s_.generation), 0))
+    memory_detail::throwStaleHandle(s_);
+  return memory_detail::writeSeqlock(base + s_.storage, s_.generation, v, n * 4, timestamp_us, s_.key);
+}
+
+[[gnu::always_inline]] inline Stamp FloatVectorReader::read(float* out, std::size_t n) const {
+  std::uint8_t* base = s_.base;
+  if (__builtin_expect(!base, 0)) memory_detail::throwEmptyHandle("read");
+  if (__builtin_expect(n != size(), 0)) memory_detail::throwWrongCount(s_, n, "read");
+  Stamp st;
+  std::uint32_t bytes = 0;
+  auto copy = [out, n](const std::uint8_t* p, std::uint32_t) { memory_detail::payloadCopyOut(out, p, n * 4); };
+  memory_detail::ReadResult r =
+      memory_detail::tryReadSeqlock(base + s_.storage, s_.generation, s_.capacity, st, bytes, copy);
+  bool ok = __builtin_expect(r != memory_detail::ReadResult::Retry, 1) ? r == memory_detail::ReadResult::Value
+                                                                       : memory_detail::readFloatsSlow(s_, out, n, st);
+  if (__builtin_expect(!memory_detail::sameGeneration(base, s_.entry, s_.generation), 0))
+    memory_detail::throwStaleHandle(s_);
+  return ok ? st : Stamp{};
+}
+
 // A binary value held by a reader: the bytes stay valid and unchanged until the handle is released
 // or destroyed, whatever the writer does meanwhile (it writes into another buffer). Move-only.
 class HeldBinary {
@@ -174,9 +222,18 @@ class HeldBinary {
   std::vector<std::uint8_t> copy_;  // read-only attachments: a validated copy instead of a hold
 };
 
-// A binary value (a camera frame, up to the capacity given at declaration) in N buffers.
+// A binary value (a camera frame, up to the capacity given at declaration) in N buffers. A key of
+// capacity >= 4096 bytes has every buffer start on a 4096-byte page boundary of the segment (and so
+// of the process's mapping), as V4L2 USERPTR buffers need.
 class BinaryWriter {
  public:
+  // One buffer taken out of rotation by reserve(): index in [0, bufferCount()), data of capacity()
+  // bytes, page-aligned when capacity() >= 4096.
+  struct Reservation {
+    std::uint32_t index = UINT32_MAX;
+    std::uint8_t* data = nullptr;
+  };
+
   BinaryWriter() = default;
   BinaryWriter(BinaryWriter&& o) noexcept;
   BinaryWriter& operator=(BinaryWriter&& o) noexcept;
@@ -190,14 +247,31 @@ class BinaryWriter {
   // publishes its first n bytes. Nothing is visible to readers before commit.
   std::uint8_t* begin();
   std::uint64_t commit(std::size_t n);
+
+  // Zero-copy writing with several buffers outstanding (a V4L2 driver keeps 3-4 buffers queued):
+  // reserve() takes a buffer that nobody holds (not the newest, not held by a reader, not reserved)
+  // out of rotation until publish() or unreserve(); MemoryError when none is free. Readers never see
+  // a reserved buffer. publish(index, n, t) makes the first n bytes of a reserved buffer the newest
+  // value (next sequence number, timestamp t as given), in whatever order the buffers were reserved;
+  // unreserve(index) gives it back unpublished. Both are MemoryError for an index this handle has not
+  // reserved (a failed publish, n > capacity(), leaves the buffer reserved). The destructor (and a
+  // move-assignment over this handle) gives back every reservation still outstanding: stop the
+  // device writing into them first.
+  Reservation reserve();
+  std::uint64_t publish(std::uint32_t index, std::size_t n, std::int64_t timestamp_us);
+  void unreserve(std::uint32_t index);
+  unsigned bufferCount() const { return s_.buffers; }
+
   std::size_t capacity() const { return s_.capacity; }
   const std::string& key() const { return s_.key; }
   explicit operator bool() const { return s_.map != nullptr; }
 
  private:
   friend class Memory;
+  void giveBackAll() noexcept;
   memory_detail::Slot s_;
   std::uint32_t pending_ = UINT32_MAX;  // buffer index between begin() and commit()
+  std::uint32_t reserved_ = 0;          // bit i: buffer i reserved through reserve()
 };
 
 class BinaryReader {
@@ -261,6 +335,9 @@ class Memory {
   // types. A float vector keeps its length; a string or list must fit the capacity chosen when the key
   // was made (max(256, 2 x the first value's size) bytes, or declareData's).
   void insertData(const std::string& key, const Value& v, const std::string& writer = "");
+  // The same, stamped with a time the caller gives (naokit::monotonicMicros time base, stored as
+  // given): the log player replaying recorded times.
+  void insertData(const std::string& key, const Value& v, const std::string& writer, std::int64_t timestamp_us);
   Value getData(const std::string& key) const;  // KeyError for an unknown or never-written key
   // The value and its info (sequence, timestamp, ...) from one consistent read.
   Value getData(const std::string& key, KeyInfo& info) const;

@@ -32,6 +32,11 @@ class Backoff {
       cpuRelax();
       return;
     }
+    slow();
+  }
+
+ private:
+  void slow() {
     sched_yield();
     if ((n_ & 63) != 0) return;
     std::int64_t now = monotonicMicros();
@@ -42,8 +47,6 @@ class Backoff {
                         std::to_string(kStuckMicros / 1000000) + " s (did a process die in the middle of it?)");
     }
   }
-
- private:
   const char* what_;
   const std::string& key_;
   unsigned n_ = 0;
@@ -51,81 +54,61 @@ class Backoff {
 };
 
 // ---- Seqlock values -------------------------------------------------------------------------
-// Writer: take the seqlock by turning its counter odd with a CAS (so that even two writers that
-// break the one-writer rule never interleave), a release fence, the stores (all relaxed atomic
-// word stores), then the counter even again with a release store.
-inline std::uint32_t beginSmallWrite(const Mapping& m, std::uint32_t storage, const std::string& key) {
-  Word& seq = m.word(storage + sv::kSeq);
-  std::uint32_t s = seq.load(std::memory_order_relaxed);
-  Backoff b("a write", key);
-  for (;;) {
-    if (!(s & 1u) && seq.compare_exchange_weak(s, s + 1, std::memory_order_acquire, std::memory_order_relaxed)) break;
-    b.pause();
-    s = seq.load(std::memory_order_relaxed);
-  }
-  std::atomic_thread_fence(std::memory_order_release);
-  return s;
-}
-inline void endSmallWrite(const Mapping& m, std::uint32_t storage, std::uint32_t s) {
-  m.word(storage + sv::kSeq).store(s + 2, std::memory_order_release);
+// One writer per key: the key's writer is named when it is declared or claimed, and a second,
+// differently named writer is refused then (KeyError), so a write needs no read-modify-write. The
+// writer turns the seqlock word odd with a plain store, a release fence, the stores of the header
+// words and the payload, then the word even again with a release store. One writer means one
+// thread writing at a time: two threads writing one key at once under the same writer name are
+// not protected against each other (a write that finds a write in progress waits for it, which
+// catches most such overlaps, but not all). See docs/memory.md, "Concurrency".
+
+// The writer's and the reader's steps (writeSeqlock, tryReadSeqlock) are in
+// naokit/memory/detail/seqlock.h, which the typed handles' inline hot paths share; here they are
+// applied to a Slot. waitForEven (a write that finds a write in progress) is in handles.cpp.
+
+// One complete write: payload bytes [0, n) (n <= the slot's capacity), stamped with the given time,
+// the next sequence number and the definition generation. Returns the sequence number (C / 2).
+template <Writing W = Writing::Owner>
+[[gnu::always_inline]] inline std::uint64_t writeSmall(const Mapping& m, const Slot& s, const void* data, std::size_t n,
+                                                       std::int64_t timestamp_us) {
+  return writeSeqlock<W>(m.base + s.storage, s.generation, data, n, timestamp_us, s.key);
 }
 
-// One complete write: payload bytes [0, n) (n <= the slot's capacity), stamped now (or with the
-// given time) with the next sequence number and the definition generation. Returns the sequence.
-inline std::uint64_t writeSmall(const Mapping& m, const Slot& s, const void* data, std::size_t n,
-                                std::int64_t timestamp_us) {
-  std::uint32_t st = s.storage;
-  std::uint32_t c = beginSmallWrite(m, st, s.key);
-  std::uint64_t seq = m.get64(st + sv::kSequenceLo) + 1;
-  m.set(st + sv::kGen, s.generation);
-  m.set64(st + sv::kSequenceLo, seq);
-  m.set64(st + sv::kTimeLo, static_cast<std::uint64_t>(timestamp_us));
-  m.set(st + sv::kSize, static_cast<std::uint32_t>(n));
-  storeBytes(m, st + sv::kPayload, data, n);
-  endSmallWrite(m, st, c);
-  return seq;
-}
-
-// Reader: counter (acquire) even, relaxed loads of everything, an acquire fence, the counter again
-// (relaxed): equal means no write overlapped the copy. copy(size) copies the payload (size is
-// clamped to the capacity, so a torn size never reads outside the slot); it may run more than once.
-// Returns false (and copies nothing) when the storage holds no value of the slot's definition.
+// Reader: one attempt (see tryReadSeqlock). copy(payload, size) copies the payload (size is clamped
+// to the capacity, so a torn size never reads outside the slot; copy with payloadCopyOut); it may
+// run more than once.
 template <class Copy>
-bool readSmall(const Mapping& m, const Slot& s, Stamp& stamp, std::uint32_t& size, Copy&& copy) {
-  std::uint32_t st = s.storage;
-  const Word& seq = m.word(st + sv::kSeq);
+[[gnu::always_inline]] inline ReadResult tryReadSmall(const Mapping& m, const Slot& s, Stamp& stamp,
+                                                      std::uint32_t& size, Copy& copy) {
+  return tryReadSeqlock(m.base + s.storage, s.generation, s.capacity, stamp, size, copy);
+}
+
+// readSmall's retries, with a Backoff (kept out of the fast path).
+template <class Copy>
+[[gnu::noinline]] bool readSmallSlow(const Mapping& m, const Slot& s, Stamp& stamp, std::uint32_t& size, Copy& copy) {
   Backoff b("a write", s.key);
   for (;;) {
-    std::uint32_t c1 = seq.load(std::memory_order_acquire);
-    if (c1 & 1u) {
-      b.pause();
-      continue;
-    }
-    std::uint32_t gen = m.get(st + sv::kGen);
-    std::uint64_t sequence = m.get64(st + sv::kSequenceLo);
-    std::int64_t t = static_cast<std::int64_t>(m.get64(st + sv::kTimeLo));
-    std::uint32_t n = m.get(st + sv::kSize);
-    bool ours = sequence != 0 && gen == s.generation;
-    if (n > s.capacity) n = s.capacity;
-    if (ours) copy(n);
-    std::atomic_thread_fence(std::memory_order_acquire);
-    if (seq.load(std::memory_order_relaxed) != c1) {
-      b.pause();
-      continue;
-    }
-    if (!ours) return false;
-    stamp.sequence = sequence;
-    stamp.timestamp_us = t;
-    size = n;
-    return true;
+    b.pause();
+    ReadResult r = tryReadSmall(m, s, stamp, size, copy);
+    if (r != ReadResult::Retry) return r == ReadResult::Value;
   }
+}
+
+// A complete read; returns false (and copies nothing) when the storage holds no value of the
+// slot's definition.
+template <class Copy>
+[[gnu::always_inline]] inline bool readSmall(const Mapping& m, const Slot& s, Stamp& stamp, std::uint32_t& size,
+                                             Copy&& copy) {
+  ReadResult r = tryReadSmall(m, s, stamp, size, copy);
+  if (__builtin_expect(r != ReadResult::Retry, 1)) return r == ReadResult::Value;
+  return readSmallSlow(m, s, stamp, size, copy);
 }
 
 // Newest sequence number of a seqlock value (0 if none of this definition).
 inline std::uint64_t smallSequence(const Mapping& m, const Slot& s) {
   Stamp st;
   std::uint32_t n = 0;
-  return readSmall(m, s, st, n, [](std::uint32_t) {}) ? st.sequence : 0;
+  return readSmall(m, s, st, n, [](const std::uint8_t*, std::uint32_t) {}) ? st.sequence : 0;
 }
 
 // ---- Binary values (N buffers) --------------------------------------------------------------
@@ -156,12 +139,13 @@ inline void releaseBuffer(const Mapping& m, std::uint32_t readersOff) {
   m.word(readersOff).fetch_sub(1, std::memory_order_release);
 }
 
-// Binary writing (handles.cpp): binaryBegin takes the key's write lock and returns a buffer that is
-// neither the newest nor held (MemoryError if there is none); binaryCommit publishes it and releases
-// the lock, binaryAbort only releases the lock.
-std::uint32_t binaryBegin(const Mapping& m, const Slot& s);
-std::uint64_t binaryCommit(const Mapping& m, const Slot& s, std::uint32_t i, std::size_t n, std::int64_t timestamp_us);
-void binaryAbort(const Mapping& m, const Slot& s, std::uint32_t i);
+// Binary writing (handles.cpp). Each step takes the key's write lock for a few instructions only.
+// binaryReserve returns a buffer that is neither the newest, nor held, nor reserved, and marks it
+// reserved by this process (MemoryError if there is none; a reservation of a dead process counts as
+// free); binaryPublish makes a reserved buffer the newest; binaryUnreserve gives it back unpublished.
+std::uint32_t binaryReserve(const Mapping& m, const Slot& s);
+std::uint64_t binaryPublish(const Mapping& m, const Slot& s, std::uint32_t i, std::size_t n, std::int64_t timestamp_us);
+void binaryUnreserve(const Mapping& m, const Slot& s, std::uint32_t i);
 // Copy of the newest binary value without holding it (read-only attachments cannot count themselves
 // in as readers): the buffer's write counter is checked before and after the copy, as a seqlock.
 // Returns false if the key holds no value of the slot's definition.

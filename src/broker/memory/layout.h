@@ -11,14 +11,14 @@
 #include <cstring>
 #include <string>
 
+// Word, the seqlock value storage (namespace sv), the entry's generation word (ent::kGeneration)
+// and the payload copies: the part the typed handles inline into their callers.
+#include "naokit/memory/detail/seqlock.h"
+
 namespace naokit::memory_detail {
 
-using Word = std::atomic<std::uint32_t>;
-static_assert(Word::is_always_lock_free, "the blackboard needs lock-free 32-bit atomics");
-static_assert(sizeof(Word) == 4 && alignof(Word) == 4, "std::atomic<uint32_t> must be a plain 32-bit word");
-
 constexpr std::uint32_t kMagic = 0x424d4b4eu;  // bytes 'N' 'K' 'M' 'B'
-constexpr std::uint32_t kLayoutVersion = 1;
+constexpr std::uint32_t kLayoutVersion = 2;    // 2: page-aligned binary buffers, buffer reservations
 
 // Segment header (offset 0, kHeaderBytes long). Offsets 0..23 are frozen for every layout version,
 // so that any version can tell whether a segment's owner is alive.
@@ -48,14 +48,14 @@ constexpr std::uint32_t kHeaderBytes = 4096;
 
 // One key table entry (kEntryBytes long).
 namespace ent {
-constexpr std::uint32_t kClaimed = 0;     // 0 empty, 1 the name below is set (never cleared)
-constexpr std::uint32_t kMetaSeq = 4;     // seqlock over the fields 8..103
-constexpr std::uint32_t kGeneration = 8;  // +1 on each (re)definition and removal; handles compare
-constexpr std::uint32_t kLive = 12;       // 1 live, 0 removed (or claimed but not yet defined)
-constexpr std::uint32_t kType = 16;       // naokit::ValueType code
-constexpr std::uint32_t kCapacity = 20;   // payload capacity in bytes
-constexpr std::uint32_t kStorage = 24;    // byte offset of the value storage
-constexpr std::uint32_t kBuffers = 28;    // binary: number of buffers; else 0 (seqlock value)
+constexpr std::uint32_t kClaimed = 0;  // 0 empty, 1 the name below is set (never cleared)
+constexpr std::uint32_t kMetaSeq = 4;  // seqlock over the fields 8..103
+// kGeneration = 8 (detail/seqlock.h): +1 on each (re)definition and removal; handles compare
+constexpr std::uint32_t kLive = 12;      // 1 live, 0 removed (or claimed but not yet defined)
+constexpr std::uint32_t kType = 16;      // naokit::ValueType code
+constexpr std::uint32_t kCapacity = 20;  // payload capacity in bytes
+constexpr std::uint32_t kStorage = 24;   // byte offset of the value storage
+constexpr std::uint32_t kBuffers = 28;   // binary: number of buffers; else 0 (seqlock value)
 constexpr std::uint32_t kNameLen = 32;
 constexpr std::uint32_t kWriterLen = 36;
 constexpr std::uint32_t kWriter = 40;  // 64 bytes, as 16 words
@@ -65,19 +65,12 @@ constexpr std::uint32_t kNameMax = 128;
 }  // namespace ent
 constexpr std::uint32_t kEntryBytes = 256;
 
-// Seqlock value storage (every type but binary).
-namespace sv {
-constexpr std::uint32_t kSeq = 0;  // even: stable; odd: a write is in progress
-constexpr std::uint32_t kGen = 4;  // the key's definition generation the value was written under
-constexpr std::uint32_t kSequenceLo = 8;
-constexpr std::uint32_t kSequenceHi = 12;
-constexpr std::uint32_t kTimeLo = 16;
-constexpr std::uint32_t kTimeHi = 20;
-constexpr std::uint32_t kSize = 24;  // valid payload bytes
-constexpr std::uint32_t kPayload = 32;
-}  // namespace sv
+// Seqlock value storage (every type but binary): namespace sv, in detail/seqlock.h.
 
-// Binary value storage: a small header, then N buffers of kBufHeader + capacity (rounded to 64).
+// Binary value storage: a small header, then N buffers, each kBufHeader bytes of header followed by
+// its data. Capacity < 4096: buffers of kBufHeader + capacity rounded up to 64 bytes. Capacity
+// >= 4096: buffers of kBufHeader + capacity rounded up to 4096 bytes, and the storage placed so that
+// every buffer's data starts on a 4096-byte boundary of the segment (kPagePhase).
 namespace bv {
 constexpr std::uint32_t kCurrent = 0;  // index of the newest buffer, kNone before the first write
 constexpr std::uint32_t kCount = 4;
@@ -94,6 +87,7 @@ constexpr std::uint32_t kSequenceLo = 16;
 constexpr std::uint32_t kSequenceHi = 20;
 constexpr std::uint32_t kTimeLo = 24;
 constexpr std::uint32_t kTimeHi = 28;
+constexpr std::uint32_t kReserved = 32;  // 0, or the pid of the writer that reserved this buffer
 constexpr std::uint32_t kBufHeader = 64;
 }  // namespace bv
 
@@ -103,7 +97,16 @@ constexpr std::uint32_t roundUp(std::uint32_t n, std::uint32_t a) { return (n + 
 inline std::uint32_t smallStorageBytes(std::uint32_t capacity) {
   return roundUp(sv::kPayload + roundUp(capacity, 4), kAlign);
 }
-inline std::uint32_t binaryStride(std::uint32_t capacity) { return bv::kBufHeader + roundUp(capacity, kAlign); }
+constexpr std::uint32_t kPage = 4096;
+// Binary keys of at least this capacity get page-aligned buffers.
+constexpr std::uint32_t kPageAlignedCapacity = kPage;
+inline bool pageAligned(std::uint32_t capacity) { return capacity >= kPageAlignedCapacity; }
+inline std::uint32_t binaryStride(std::uint32_t capacity) {
+  return pageAligned(capacity) ? roundUp(bv::kBufHeader + capacity, kPage) : bv::kBufHeader + roundUp(capacity, kAlign);
+}
+// Where (modulo kPage) a page-aligned binary key's storage starts: its first buffer's data then
+// starts on a page boundary, and so does every other (the stride is a multiple of kPage).
+constexpr std::uint32_t kPagePhase = kPage - bv::kHeaderBytes - bv::kBufHeader;
 inline std::uint32_t binaryStorageBytes(std::uint32_t capacity, std::uint32_t buffers) {
   return bv::kHeaderBytes + buffers * binaryStride(capacity);
 }
@@ -125,35 +128,17 @@ struct Mapping {
   }
 };
 
-// Byte copies to and from atomic words (relaxed), for data read under a seqlock: every access is
-// atomic, so a reader racing a writer is not a data race, and the seqlock discards torn copies.
+// Byte copies to and from atomic words (relaxed): the key table's writer names. The same word
+// accesses as the reference payload copies (every access is atomic, so a reader racing a writer is
+// not a data race in the C++ model, and the seqlock discards torn copies).
 inline void storeBytes(const Mapping& m, std::uint32_t off, const void* src, std::size_t n) {
-  const auto* s = static_cast<const std::uint8_t*>(src);
-  Word* w = &m.word(off);
-  std::size_t full = n / 4;
-  for (std::size_t i = 0; i < full; ++i) {
-    std::uint32_t v;
-    std::memcpy(&v, s + 4 * i, 4);
-    w[i].store(v, std::memory_order_relaxed);
-  }
-  if (n % 4) {
-    std::uint32_t v = 0;
-    std::memcpy(&v, s + 4 * full, n % 4);
-    w[full].store(v, std::memory_order_relaxed);
-  }
+  referenceCopyIn(m.base + off, src, n);
 }
 inline void loadBytes(const Mapping& m, std::uint32_t off, void* dst, std::size_t n) {
-  auto* d = static_cast<std::uint8_t*>(dst);
-  const Word* w = &m.word(off);
-  std::size_t full = n / 4;
-  for (std::size_t i = 0; i < full; ++i) {
-    std::uint32_t v = w[i].load(std::memory_order_relaxed);
-    std::memcpy(d + 4 * i, &v, 4);
-  }
-  if (n % 4) {
-    std::uint32_t v = w[full].load(std::memory_order_relaxed);
-    std::memcpy(d + 4 * full, &v, n % 4);
-  }
+  referenceCopyOut(dst, m.base + off, n);
 }
+
+// The payload copies of seqlock values (payloadCopyIn / payloadCopyOut, and the reference
+// versions made of relaxed atomic words): detail/seqlock.h.
 
 }  // namespace naokit::memory_detail

@@ -270,6 +270,7 @@ struct Memory::Impl {
   Slot slot(std::uint32_t e, const Meta& m, const std::string& key) const {
     Slot s;
     s.map = const_cast<Mapping*>(&map);
+    s.base = map.base;
     s.entry = e;
     s.storage = m.storage;
     s.capacity = m.capacity;
@@ -321,14 +322,18 @@ struct Memory::Impl {
     throw MemoryError("instance '" + instance + "': the key table is full; cannot take key '" + key + "'");
   }
 
-  std::uint32_t allocate(std::uint32_t bytes, const std::string& key) {
+  // Bump allocation of `bytes` at a segment offset that is `phase` modulo kPage (phase 0: anywhere;
+  // every allocation is a multiple of kAlign, so offsets stay kAlign-aligned).
+  std::uint32_t allocate(std::uint32_t bytes, const std::string& key, std::uint32_t phase = 0) {
     std::uint32_t used = map.get(hdr::kStorageUsed);
-    if (bytes > storageCap - used)
+    std::uint32_t pad = phase ? (phase - (storageOff + used) % kPage + kPage) % kPage : 0;
+    std::uint64_t need = static_cast<std::uint64_t>(bytes) + pad;
+    if (need > storageCap - used)
       throw MemoryError("instance '" + instance + "': value storage is full: key '" + key + "' needs " +
-                        std::to_string(bytes) + " bytes, " + std::to_string(storageCap - used) + " of " +
+                        std::to_string(need) + " bytes, " + std::to_string(storageCap - used) + " of " +
                         std::to_string(storageCap) + " are free");
-    map.set(hdr::kStorageUsed, used + bytes);
-    return storageOff + used;
+    map.set(hdr::kStorageUsed, used + static_cast<std::uint32_t>(need));
+    return storageOff + used + pad;
   }
 
   // Declares `key` with a type, payload capacity, writer and buffer count, or checks that it already
@@ -375,7 +380,7 @@ struct Memory::Impl {
       n.capacity = (exact && !binary) ? capacity : m.capacity;
     } else {
       std::uint32_t bytes = binary ? binaryStorageBytes(capacity, buffers) : smallStorageBytes(capacity);
-      n.storage = allocate(bytes, key);
+      n.storage = allocate(bytes, key, binary && pageAligned(capacity) ? kPagePhase : 0);
       n.capacity = capacity;
       // Fresh storage is zero (the segment was sized with ftruncate and is never reused by another key).
       if (binary) {
@@ -436,7 +441,7 @@ struct Memory::Impl {
     }
     std::vector<std::uint8_t> buf(s.capacity);
     std::uint32_t n = 0;
-    if (!readSmall(map, s, stamp, n, [&](std::uint32_t k) { loadBytes(map, s.storage + sv::kPayload, buf.data(), k); }))
+    if (!readSmall(map, s, stamp, n, [&](const std::uint8_t* p, std::uint32_t k) { payloadCopyOut(buf.data(), p, k); }))
       return false;
     bytes = n;
     auto u32 = [&]() {
@@ -710,10 +715,13 @@ Memory::Usage Memory::usage() const {
 }
 
 void Memory::insertData(const std::string& key, const Value& v, const std::string& writer) {
+  insertData(key, v, writer, monotonicMicros());
+}
+
+void Memory::insertData(const std::string& key, const Value& v, const std::string& writer, std::int64_t now) {
   impl_->checkWritable(("insertData('" + key + "')").c_str());
   checkKeyName(key);
   checkWriterName(writer, key);
-  const std::int64_t now = monotonicMicros();
   std::vector<std::uint8_t> encoded;
   std::size_t size = 0;
   switch (v.type()) {
@@ -761,36 +769,36 @@ void Memory::insertData(const std::string& key, const Value& v, const std::strin
                       std::to_string(s.capacity) + " bytes (declare it larger with declareData)");
   switch (type) {
     case ValueType::None:
-      writeSmall(m, s, nullptr, 0, now);
+      writeSmall<Writing::Shared>(m, s, nullptr, 0, now);
       break;
     case ValueType::Bool: {
       std::uint32_t b = v.asBool() ? 1 : 0;
-      writeSmall(m, s, &b, 4, now);
+      writeSmall<Writing::Shared>(m, s, &b, 4, now);
       break;
     }
     case ValueType::Int: {
       std::int32_t i = v.asInt();
-      writeSmall(m, s, &i, 4, now);
+      writeSmall<Writing::Shared>(m, s, &i, 4, now);
       break;
     }
     case ValueType::Float: {
       float f = v.asFloat();
-      writeSmall(m, s, &f, 4, now);
+      writeSmall<Writing::Shared>(m, s, &f, 4, now);
       break;
     }
     case ValueType::String:
-      writeSmall(m, s, v.asString().data(), size, now);
+      writeSmall<Writing::Shared>(m, s, v.asString().data(), size, now);
       break;
     case ValueType::FloatVector:
-      writeSmall(m, s, v.asFloatVector().data(), size, now);
+      writeSmall<Writing::Shared>(m, s, v.asFloatVector().data(), size, now);
       break;
     case ValueType::List:
-      writeSmall(m, s, encoded.data(), size, now);
+      writeSmall<Writing::Shared>(m, s, encoded.data(), size, now);
       break;
     case ValueType::Binary: {
-      std::uint32_t i = binaryBegin(m, s);
+      std::uint32_t i = binaryReserve(m, s);
       if (size) std::memcpy(m.base + bufferOff(s, i) + bv::kBufHeader, v.asBinary().bytes.data(), size);
-      binaryCommit(m, s, i, size, now);
+      binaryPublish(m, s, i, size, now);
       break;
     }
   }
@@ -828,7 +836,7 @@ std::optional<Memory::KeyInfo> Memory::info(const std::string& key) const {
       k.timestamp_us = st.timestamp_us;
       k.bytes = n;
     }
-  } else if (readSmall(impl_->map, s, st, n, [](std::uint32_t) {})) {
+  } else if (readSmall(impl_->map, s, st, n, [](const std::uint8_t*, std::uint32_t) {})) {
     k.sequence = st.sequence;
     k.timestamp_us = st.timestamp_us;
     k.bytes = n;
