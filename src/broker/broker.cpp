@@ -19,6 +19,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -892,32 +893,39 @@ void Broker::start() {
   auto phase = [&](const char* name, State from, State to, void (Module::*fn)()) {
     for (Task* t : I.lifecycle) {
       if (t->state != from) continue;
+      // The failure is handled after the catch block: the exception object may be of a class the
+      // module's library defines, so the library must stay loaded until the exception is destroyed.
+      std::optional<std::string> failure;
       try {
         if (to == State::Inited) detail::ModuleAccess::setMemory(*t->module, I.memory.get());
         (t->module->*fn)();
         std::lock_guard<std::mutex> l(I.regMutex);
         t->state = to;
       } catch (const std::exception& e) {
-        std::string msg = t->label() + ": " + name + " failed: " + e.what();
-        if (t->cfg.required) {
-          I.report(msg + " (required module: stopping)");
-          {
-            std::lock_guard<std::mutex> l(I.regMutex);
-            t->state = State::Failed;
-          }
-          if (to == State::Started) I.safely(*t, "exit", [&] { t->module->exit(); });
-          shutdown();
-          throw BrokerError(msg);
-        }
-        I.report(msg + " (optional module: unloaded, the broker runs on)");
-        if (to == State::Started) I.safely(*t, "exit", [&] { t->module->exit(); });
+        failure = t->label() + ": " + name + " failed: " + e.what();
+      } catch (...) {
+        failure = t->label() + ": " + name + " failed: an unknown exception";
+      }
+      if (!failure) continue;
+      const std::string& msg = *failure;
+      if (t->cfg.required) {
+        I.report(msg + " (required module: stopping)");
         {
           std::lock_guard<std::mutex> l(I.regMutex);
           t->state = State::Failed;
         }
-        t->active.store(false);
-        I.unloadTask(*t);
+        if (to == State::Started) I.safely(*t, "exit", [&] { t->module->exit(); });
+        shutdown();
+        throw BrokerError(msg);
       }
+      I.report(msg + " (optional module: unloaded, the broker runs on)");
+      if (to == State::Started) I.safely(*t, "exit", [&] { t->module->exit(); });
+      {
+        std::lock_guard<std::mutex> l(I.regMutex);
+        t->state = State::Failed;
+      }
+      t->active.store(false);
+      I.unloadTask(*t);
     }
   };
   phase("init", State::Configured, State::Inited, &Module::init);

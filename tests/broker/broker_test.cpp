@@ -257,6 +257,28 @@ TEST(BrokerFailures, OptionalModuleThrowingFromInitIsUnloaded) {
   ASSERT_TRUE(eventually([&] { return b.call("good", "cycles", {}).asInt() > 2; }));
 }
 
+// The exception's class is defined in the module's library, which the broker unloads on the failure.
+TEST(BrokerFailures, AnExceptionClassOfTheModulesOwnLibraryDoesNotOutliveIt) {
+  {
+    Broker b(
+        config(module("bad", "optional = true\nfail_in = init\nfail_with = local") + module("good", "thread = motion"),
+               uniqueInstance("localopt")),
+        quiet());
+    b.load();
+    b.start();
+    EXPECT_EQ(b.listModules(), (std::vector<std::string>{"good"}));
+    EXPECT_TRUE(anyContains(b.reports(), "init failed: boom from bad in init", "optional module: unloaded"));
+  }
+  Broker b(config(module("bad", "fail_in = init\nfail_with = local"), uniqueInstance("localreq")), quiet());
+  b.load();
+  try {
+    b.start();
+    FAIL() << "no error";
+  } catch (const BrokerError& e) {
+    EXPECT_NE(std::string(e.what()).find("init failed: boom from bad in init"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BrokerFailures, RequiredModuleThrowingFromStartStopsCleanly) {
   std::string log = tempFile("reqstart");
   std::string l = "param.log = " + log + "\n";

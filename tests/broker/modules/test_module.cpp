@@ -4,6 +4,7 @@
 //   depends = m1,m2     declared dependencies
 //   fail_in = PHASE     configure | init | start | cycle | pre: throw "boom from NAME in PHASE"
 //   fail_at_cycle = N   with fail_in = cycle: throw in the Nth cycle (default 1)
+//   fail_with = local   throw an exception class defined in this library instead of std::runtime_error
 //   stall_ms = MS       sleep that long in cycle number stall_at_cycle (default 1; 0 = every cycle)
 //   subscribe = EVENT   subscribe onEvent to EVENT in init; subscribe_bad = EVENT: onBadEvent (throws)
 //   trace = true        record pre/cycle/post of every cycle in a trace shared by all instances
@@ -18,6 +19,17 @@
 
 #include "naokit/memory/memory.h"
 #include "naokit/module.h"
+
+namespace {
+// Its vtable and type information live in this library only: the broker must not unload the
+// library while such an exception is still alive.
+class LocalError : public std::runtime_error {
+ public:
+  explicit LocalError(const std::string& m) : std::runtime_error(m) {}
+  ~LocalError() override;
+};
+LocalError::~LocalError() = default;
+}  // namespace
 
 namespace {
 
@@ -38,6 +50,7 @@ class TestModule : public naokit::Module {
   void configure() override {
     log_ = params().getString("log", "");
     failIn_ = params().getString("fail_in", "");
+    failLocal_ = params().getString("fail_with", "") == "local";
     failAt_ = params().getInt("fail_at_cycle", 1);
     stallMs_ = params().getInt("stall_ms", 0);
     stallAt_ = params().getInt("stall_at_cycle", 1);
@@ -141,13 +154,16 @@ class TestModule : public naokit::Module {
     f << name() << " " << phase << "\n";
   }
   void maybeFail(const char* phase) {
-    if (failIn_ == phase) throw std::runtime_error("boom from " + name() + " in " + phase);
+    if (failIn_ != phase) return;
+    if (failLocal_) throw LocalError("boom from " + name() + " in " + phase);
+    throw std::runtime_error("boom from " + name() + " in " + phase);
   }
   static void addTrace(const std::string& s) {
     std::lock_guard<std::mutex> l(gTraceMutex);
     gTrace += s + " ";
   }
   std::string log_, failIn_;
+  bool failLocal_ = false;
   int failAt_ = 1, stallMs_ = 0, stallAt_ = 1;
   bool trace_ = false;
   std::vector<std::string> writeKeys_;
