@@ -1,8 +1,9 @@
 // player_module: plays a recording into the blackboard so that the modules above cannot tell replay from
 // the robot (docs/recording.md). Frames go out exactly as the camera module publishes them (frame_blob.h:
 // Camera/<C>/Image with its metadata keys, then the event Camera/NewFrame), sensors as the float-vector
-// keys of sensor_keys.h stamped with their recorded times, recorded blackboard keys under their own
-// names (insertData), and the B-Human 2009 log's camera matrices as bhuman2009/CameraMatrix.
+// keys of sensor_keys.h, recorded blackboard keys under their own names (insertData), and the B-Human
+// 2009 log's camera matrices as bhuman2009/CameraMatrix: every one stamped on the blackboard with its
+// recorded time (Stamp::timestamp_us, Memory::KeyInfo::timestamp_us), frames in their header too.
 //
 // Parameters: file (required; relative to the configuration file), mode = recorded | fast | stepped,
 // speed (recorded), loop, frames_per_cycle and records_per_cycle (fast: limits per cycle), frames / sensors / values
@@ -151,10 +152,10 @@ class PlayerModule : public naokit::Module, private LogPlayer::Sink {
     if (!sensorOut_[i]) sensorOut_[i] = memory().floatVectorWriter(k.key, k.floats, name());
     sensorOut_[i].write(v, k.floats, t);
   }
-  void value(const std::string& k, const naokit::Value& v, std::int64_t) override {
+  void value(const std::string& k, const naokit::Value& v, std::int64_t t) override {
     if (blocked_.count(k)) return;
     try {
-      memory().insertData(k, v, name());
+      memory().insertData(k, v, name(), t);  // stamped with the recorded time, as frames and sensors
     } catch (const std::exception& e) {
       // Another module writes this key (or it has another type): the live writer wins, said once.
       blocked_.insert(k);

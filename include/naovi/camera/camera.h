@@ -23,6 +23,8 @@
 
 namespace naovi::camera {
 
+inline constexpr std::uint32_t kNoUserBuffer = 0xffffffffu;
+
 // A frame handed out by a backend: the image (YUV422 data, size, stride, pixel aspect, camera id,
 // capture timestamp in image.timestamp_us) and the token that gives it back.
 struct Frame {
@@ -35,6 +37,9 @@ struct Frame {
   // Frames the backend skipped to hand out this one (drain to the newest frame): 0 when the caller
   // keeps up.
   std::uint32_t dropped = 0;
+  // V4L2 USERPTR streaming: the id of the caller-provided buffer the driver wrote this frame into
+  // (BufferProvider, v4l2.h); kNoUserBuffer for every other backend.
+  std::uint32_t userBuffer = kNoUserBuffer;
   // Who handed it out; release() checks it. Null for a frame that holds nothing.
   const void* owner = nullptr;
 

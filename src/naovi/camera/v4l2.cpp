@@ -10,6 +10,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <map>
+#include <mutex>
 
 namespace naovi::camera {
 
@@ -84,6 +86,45 @@ constexpr int kMaxEioRetries = 8;
 SysCalls& realSysCalls() {
   static RealSysCalls sys;
   return sys;
+}
+
+namespace {
+struct Installed {
+  std::mutex mu;
+  std::map<std::string, SysCalls*> byDevice;
+};
+Installed& installed() {
+  static Installed i;
+  return i;
+}
+}  // namespace
+
+SysCalls& sysCallsFor(const std::string& device) {
+  Installed& i = installed();
+  std::lock_guard<std::mutex> lock(i.mu);
+  auto it = i.byDevice.find(device);
+  return it == i.byDevice.end() ? realSysCalls() : *it->second;
+}
+
+void installSysCalls(const std::string& device, SysCalls* sys) {
+  Installed& i = installed();
+  std::lock_guard<std::mutex> lock(i.mu);
+  if (sys)
+    i.byDevice[device] = sys;
+  else
+    i.byDevice.erase(device);
+}
+
+const char* toString(IoMode m) {
+  switch (m) {
+    case IoMode::Auto:
+      return "auto";
+    case IoMode::Mmap:
+      return "mmap";
+    case IoMode::UserPtr:
+      return "userptr";
+  }
+  return "?";
 }
 
 std::vector<std::uint32_t> v4l2ControlIds(Control c) {
@@ -177,7 +218,31 @@ V4l2Camera::V4l2Camera(V4l2Options options, SysCalls& sys)
     parm.parm.capture.timeperframe.denominator = static_cast<std::uint32_t>(options_.fps);
     if (xioctl(VIDIOC_S_PARM, &parm) < 0) fail("VIDIOC_S_PARM (" + std::to_string(options_.fps) + " fps)", errno);
 
+    if (options_.io == IoMode::UserPtr && !options_.provider)
+      throw CameraError(options_.device + ": USERPTR streaming needs a buffer provider (V4l2Options::provider)");
     v4l2_requestbuffers req;
+    if (options_.provider && options_.io != IoMode::Mmap) {
+      // Whether the driver can stream into user buffers is learnt by asking (the V4L2 spec: REQBUFS with
+      // V4L2_MEMORY_USERPTR fails with EINVAL when it cannot).
+      std::memset(&req, 0, sizeof req);
+      req.count = static_cast<std::uint32_t>(options_.buffers);
+      req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+      req.memory = V4L2_MEMORY_USERPTR;
+      if (xioctl(VIDIOC_REQBUFS, &req) == 0) {
+        io_ = IoMode::UserPtr;
+      } else {
+        const int err = errno;
+        if (options_.io == IoMode::UserPtr || err != EINVAL) fail("VIDIOC_REQBUFS (USERPTR)", err);
+      }
+    }
+    if (io_ == IoMode::UserPtr) {
+      if (req.count < 2)
+        throw CameraError(options_.device + ": VIDIOC_REQBUFS (USERPTR) granted " + std::to_string(req.count) +
+                          " buffers (at least 2 are needed)");
+      buffers_.resize(req.count);
+      for (Buffer& b : buffers_) b.state = BufState::Empty;  // filled from the provider by start()
+      return;
+    }
     std::memset(&req, 0, sizeof req);
     req.count = static_cast<std::uint32_t>(options_.buffers);
     req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -217,23 +282,57 @@ V4l2Camera::~V4l2Camera() {
 }
 
 void V4l2Camera::closeAll() {
-  for (Buffer& b : buffers_)
-    if (b.start) sys_.munmap(b.start, b.length), b.start = nullptr;
+  if (io_ == IoMode::Mmap)
+    for (Buffer& b : buffers_)
+      if (b.start) sys_.munmap(b.start, b.length), b.start = nullptr;
   if (fd_ >= 0 && !buffers_.empty()) {
     v4l2_requestbuffers req;
     std::memset(&req, 0, sizeof req);
     req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    req.memory = V4L2_MEMORY_MMAP;
+    req.memory = memoryType();
     xioctl(VIDIOC_REQBUFS, &req);  // count 0 frees the buffers; errors do not matter here
   }
-  buffers_.clear();
   if (fd_ >= 0) sys_.close(fd_);
   fd_ = -1;
+  // User buffers go back only once the driver can no longer write into them (after the close).
+  if (io_ == IoMode::UserPtr)
+    for (std::uint32_t i = 0; i < buffers_.size(); ++i) giveBackSlot(i);
+  buffers_.clear();
+}
+
+std::uint32_t V4l2Camera::memoryType() const { return io_ == IoMode::UserPtr ? V4L2_MEMORY_USERPTR : V4L2_MEMORY_MMAP; }
+
+void V4l2Camera::giveBackSlot(std::uint32_t index) {
+  Buffer& b = buffers_[index];
+  if (b.userId == kNoUserBuffer) return;
+  const std::uint32_t id = b.userId;
+  b.userId = kNoUserBuffer;
+  b.start = nullptr;
+  b.length = 0;
+  b.state = BufState::Empty;
+  options_.provider->giveBack(id);
+}
+
+bool V4l2Camera::fill(std::uint32_t index) {
+  Buffer& b = buffers_[index];
+  BufferProvider::Buffer pb;
+  if (!options_.provider->acquire(camera_, pb)) return false;
+  if (!pb.data || reinterpret_cast<std::uintptr_t>(pb.data) % 4096 != 0) {
+    options_.provider->giveBack(pb.id);
+    throw CameraError(options_.device + ": the buffer provider gave a buffer that is not page-aligned (USERPTR)");
+  }
+  b.start = pb.data;
+  b.length = userBufferBytes();
+  b.userId = pb.id;
+  b.generation = switchGeneration_;
+  b.state = BufState::Dequeued;
+  if (streaming_) queue(index);
+  return true;
 }
 
 std::string V4l2Camera::describe() const {
-  return options_.device + " (V4L2 " + driver_ + ", YUYV " + std::to_string(options_.width) + "x" +
-         std::to_string(options_.height) + ", " + naovi::toString(camera_) + " camera" +
+  return options_.device + " (V4L2 " + driver_ + ", " + toString(io_) + ", YUYV " + std::to_string(options_.width) +
+         "x" + std::to_string(options_.height) + ", " + naovi::toString(camera_) + " camera" +
          (options_.model == NaoModel::V3 ? ", Nao V3 switch)" : ")");
 }
 
@@ -241,8 +340,12 @@ void V4l2Camera::queue(std::uint32_t index) {
   v4l2_buffer b;
   std::memset(&b, 0, sizeof b);
   b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  b.memory = V4L2_MEMORY_MMAP;
+  b.memory = memoryType();
   b.index = index;
+  if (io_ == IoMode::UserPtr) {
+    b.m.userptr = reinterpret_cast<unsigned long>(buffers_[index].start);
+    b.length = static_cast<std::uint32_t>(buffers_[index].length);
+  }
   if (xioctl(VIDIOC_QBUF, &b) < 0) fail("VIDIOC_QBUF " + std::to_string(index), errno);
   buffers_[index].state = BufState::Queued;
 }
@@ -250,8 +353,13 @@ void V4l2Camera::queue(std::uint32_t index) {
 void V4l2Camera::start() {
   if (streaming_) return;
   if (fd_ < 0) throw CameraError(options_.device + ": closed");
-  for (std::uint32_t i = 0; i < buffers_.size(); ++i)
-    if (buffers_[i].state == BufState::Dequeued) queue(i);
+  for (std::uint32_t i = 0; i < buffers_.size(); ++i) {
+    Buffer& b = buffers_[i];
+    if (io_ == IoMode::UserPtr && b.state == BufState::Dequeued && b.generation != switchGeneration_)
+      giveBackSlot(i);                        // acquired for the other camera before a V3 switch
+    if (b.state == BufState::Empty) fill(i);  // not streaming yet: fill() does not queue
+    if (b.state == BufState::Dequeued) queue(i);
+  }
   int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   if (xioctl(VIDIOC_STREAMON, &type) < 0) fail("VIDIOC_STREAMON", errno);
   streaming_ = true;
@@ -264,7 +372,8 @@ void V4l2Camera::stop() {
   // STREAMOFF takes every buffer out of the driver's queues; held ones become invalid.
   const int r = xioctl(VIDIOC_STREAMOFF, &type);
   const int err = errno;
-  for (Buffer& b : buffers_) b.state = BufState::Dequeued;
+  for (Buffer& b : buffers_)
+    if (b.state != BufState::Empty) b.state = BufState::Dequeued;
   if (r < 0) fail("VIDIOC_STREAMOFF", err);
 }
 
@@ -288,8 +397,15 @@ std::int64_t V4l2Camera::toMonotonicMicros(const void* p) {
 WaitStatus V4l2Camera::waitFrame(Frame& frame, int timeout_ms) {
   if (!streaming_) throw CameraError(options_.device + ": waitFrame() while not streaming (call start())");
   if (frame.held()) throw CameraError(options_.device + ": waitFrame() into a frame that still holds a buffer");
-  bool anyQueued = false;
-  for (const Buffer& b : buffers_) anyQueued = anyQueued || b.state == BufState::Queued;
+  bool anyQueued = false, anyEmpty = false;
+  for (std::uint32_t i = 0; i < buffers_.size(); ++i) {
+    if (buffers_[i].state == BufState::Empty) fill(i);
+    anyQueued = anyQueued || buffers_[i].state == BufState::Queued;
+    anyEmpty = anyEmpty || buffers_[i].state == BufState::Empty;
+  }
+  // The provider had no buffer to give (readers hold them): the driver drops frames until one is free.
+  // Never poll() then: a V4L2 device with nothing queued reports POLLERR.
+  if (!anyQueued && anyEmpty) return WaitStatus::Timeout;
   if (!anyQueued)
     throw CameraError(options_.device + ": all " + std::to_string(buffers_.size()) +
                       " buffers are held by the caller; release a frame first");
@@ -322,8 +438,12 @@ WaitStatus V4l2Camera::waitFrame(Frame& frame, int timeout_ms) {
       v4l2_buffer b;
       std::memset(&b, 0, sizeof b);
       b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-      b.memory = V4L2_MEMORY_MMAP;
+      b.memory = memoryType();
       if (xioctl(VIDIOC_DQBUF, &b) < 0) fail("poll reported an error; VIDIOC_DQBUF", errno);
+      if (b.index >= buffers_.size())
+        throw CameraError(options_.device + ": VIDIOC_DQBUF returned buffer " + std::to_string(b.index) + " of " +
+                          std::to_string(buffers_.size()));
+      buffers_[b.index].state = BufState::Dequeued;
       got = b;
       have = true;
     }
@@ -332,12 +452,15 @@ WaitStatus V4l2Camera::waitFrame(Frame& frame, int timeout_ms) {
       v4l2_buffer b;
       std::memset(&b, 0, sizeof b);
       b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-      b.memory = V4L2_MEMORY_MMAP;
+      b.memory = memoryType();
       if (!(have && !options_.drainToNewest) && xioctl(VIDIOC_DQBUF, &b) == 0) {
         if (b.index >= buffers_.size())
           throw CameraError(options_.device + ": VIDIOC_DQBUF returned buffer " + std::to_string(b.index) + " of " +
                             std::to_string(buffers_.size()));
         buffers_[b.index].state = BufState::Dequeued;
+        if (io_ == IoMode::UserPtr && b.m.userptr != reinterpret_cast<unsigned long>(buffers_[b.index].start))
+          throw CameraError(options_.device + ": VIDIOC_DQBUF returned buffer " + std::to_string(b.index) +
+                            " with another user pointer than was queued");
         // The driver marks bad data (V4L2_BUF_FLAG_ERROR), or the buffer is short: give it back.
         if ((b.flags & V4L2_BUF_FLAG_ERROR) || (b.bytesused != 0 && b.bytesused < imageSize_)) {
           queue(b.index);
@@ -378,6 +501,7 @@ WaitStatus V4l2Camera::waitFrame(Frame& frame, int timeout_ms) {
   frame.image.timestamp_us = toMonotonicMicros(&got);
   frame.image.camera = camera_;
   frame.buffer = got.index;
+  frame.userBuffer = io_ == IoMode::UserPtr ? buf.userId : kNoUserBuffer;
   frame.sequence = got.sequence;
   frame.dropped = dropped;
   frame.owner = this;
@@ -395,10 +519,39 @@ void V4l2Camera::release(Frame& frame) {
     if (!streaming_ && b.state == BufState::Dequeued) return;  // stop() took it back already
     throw CameraError(options_.device + ": release() of buffer " + std::to_string(idx) + " that is not held");
   }
-  if (streaming_)
-    queue(idx);
-  else
-    b.state = BufState::Dequeued;  // queued again by start()
+  b.state = BufState::Dequeued;
+  if (io_ == IoMode::UserPtr && b.generation != switchGeneration_) {
+    // Filled for the camera selected before a V3 switch: back to the provider, a fresh one instead.
+    giveBackSlot(idx);
+    if (streaming_) fill(idx);
+    return;
+  }
+  if (streaming_) queue(idx);  // else queued again by start()
+}
+
+bool V4l2Camera::exchange(Frame& frame) {
+  if (io_ != IoMode::UserPtr)
+    throw CameraError(options_.device + ": exchange() needs USERPTR streaming (this camera uses " + toString(io_) +
+                      ")");
+  if (!frame.held() || frame.owner != this || frame.buffer >= buffers_.size() ||
+      buffers_[frame.buffer].state != BufState::Held)
+    throw CameraError(options_.device + ": exchange() of a frame this camera does not hold");
+  const std::uint32_t idx = frame.buffer;
+  BufferProvider::Buffer pb;
+  if (!options_.provider->acquire(camera_, pb)) return false;
+  if (!pb.data || reinterpret_cast<std::uintptr_t>(pb.data) % 4096 != 0) {
+    options_.provider->giveBack(pb.id);
+    throw CameraError(options_.device + ": the buffer provider gave a buffer that is not page-aligned (USERPTR)");
+  }
+  Buffer& b = buffers_[idx];
+  frame = Frame{};  // the filled buffer is the caller's now
+  b.start = pb.data;
+  b.length = userBufferBytes();
+  b.userId = pb.id;
+  b.generation = switchGeneration_;
+  b.state = BufState::Dequeued;
+  if (streaming_) queue(idx);
+  return true;
 }
 
 std::uint32_t V4l2Camera::controlId(Control c) {
@@ -499,6 +652,13 @@ void V4l2Camera::selectCamera(CameraId c) {
   if (wasStreaming) stop();
   for (std::size_t i = 0; i < buffers_.size(); ++i)
     if (held[i]) buffers_[i].state = BufState::Held;
+  if (io_ == IoMode::UserPtr) {
+    // The provider's buffers belong to one camera (the camera module: one blackboard key per camera):
+    // the idle ones go back now, held ones when released; start() asks for the new camera's.
+    ++switchGeneration_;
+    for (std::uint32_t i = 0; i < buffers_.size(); ++i)
+      if (buffers_[i].state == BufState::Dequeued) giveBackSlot(i);
+  }
   switchSensor(c);
   if (options_.flipTopCamera) {
     const int flip = c == CameraId::Top ? 1 : 0;

@@ -42,10 +42,11 @@ void FakeV4l2::produce(int n, std::uint32_t flags) {
     const std::uint32_t i = incoming.front();
     incoming.pop_front();
     Buf& b = bufs[i];
+    std::uint8_t* out = memory == V4L2_MEMORY_USERPTR ? b.user : b.mem.data();
     // A recognisable pattern: every byte of row r is (seq + r) & 0xff.
     for (std::uint32_t r = 0; r < height; ++r)
-      std::memset(b.mem.data() + static_cast<std::size_t>(r) * bytesPerLine, static_cast<int>((seq + r) & 0xff),
-                  bytesPerLine);
+      std::memset(out + static_cast<std::size_t>(r) * bytesPerLine, pattern(seq, r), bytesPerLine);
+    written.push_back({seq, out, static_cast<std::size_t>(bytesPerLine) * height});
     b.info.sequence = seq;
     b.info.bytesused = bytesPerLine * height;
     const std::int64_t t = realtimeTimestamps ? mono_us + realtimeOffset_us : mono_us;
@@ -137,17 +138,21 @@ int FakeV4l2::videoIoctl(unsigned long request, void* arg) {
     }
     case VIDIOC_REQBUFS: {
       auto* r = static_cast<v4l2_requestbuffers*>(arg);
-      if (r->memory != V4L2_MEMORY_MMAP || r->type != V4L2_BUF_TYPE_VIDEO_CAPTURE) return failWith(EINVAL);
+      if (r->type != V4L2_BUF_TYPE_VIDEO_CAPTURE) return failWith(EINVAL);
+      if (r->memory != V4L2_MEMORY_MMAP && !(r->memory == V4L2_MEMORY_USERPTR && userptrSupported))
+        return failWith(EINVAL);
       if (streaming) return failWith(EBUSY);
       for (auto& b : bufs)
         if (b.mapped && r->count > 0) return failWith(EBUSY);
       r->count = std::min(r->count, maxBuffers);
-      calls.push_back("REQBUFS " + std::to_string(r->count));
+      memory = r->memory;
+      calls.push_back(std::string("REQBUFS ") + (memory == V4L2_MEMORY_USERPTR ? "USERPTR " : "") +
+                      std::to_string(r->count));
       bufs.assign(r->count, Buf{});
       incoming.clear();
       done.clear();
       for (std::uint32_t i = 0; i < r->count; ++i) {
-        bufs[i].mem.assign(static_cast<std::size_t>(bytesPerLine) * height, 0);
+        if (memory == V4L2_MEMORY_MMAP) bufs[i].mem.assign(static_cast<std::size_t>(bytesPerLine) * height, 0);
         bufs[i].info.index = i;
         bufs[i].info.length = bytesPerLine * height;
         bufs[i].info.m.offset = i * 0x100000;
@@ -160,13 +165,22 @@ int FakeV4l2::videoIoctl(unsigned long request, void* arg) {
       calls.push_back("QUERYBUF " + std::to_string(b->index));
       *b = bufs[b->index].info;
       b->type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-      b->memory = V4L2_MEMORY_MMAP;
+      b->memory = memory;
       return 0;
     }
     case VIDIOC_QBUF: {
       auto* b = static_cast<v4l2_buffer*>(arg);
-      if (b->index >= bufs.size() || b->memory != V4L2_MEMORY_MMAP) return failWith(EINVAL);
+      if (b->index >= bufs.size() || b->memory != memory) return failWith(EINVAL);
       if (bufs[b->index].state != Buf::User) return failWith(EINVAL);  // queued twice
+      if (memory == V4L2_MEMORY_USERPTR) {
+        // The buffer must hold a frame; drivers that DMA into it want it page-aligned.
+        if (b->m.userptr == 0 || b->length < bytesPerLine * height) return failWith(EINVAL);
+        if (userptrPageAligned && b->m.userptr % 4096 != 0) return failWith(EINVAL);
+        bufs[b->index].user = reinterpret_cast<std::uint8_t*>(b->m.userptr);
+        bufs[b->index].userHistory.push_back(bufs[b->index].user);
+        bufs[b->index].info.m.userptr = b->m.userptr;
+        bufs[b->index].info.length = b->length;
+      }
       calls.push_back("QBUF " + std::to_string(b->index));
       bufs[b->index].state = Buf::Queued;
       incoming.push_back(b->index);
@@ -174,14 +188,14 @@ int FakeV4l2::videoIoctl(unsigned long request, void* arg) {
     }
     case VIDIOC_DQBUF: {
       auto* b = static_cast<v4l2_buffer*>(arg);
-      if (!streaming) return failWith(EINVAL);
+      if (!streaming || b->memory != memory) return failWith(EINVAL);
       if (done.empty()) return failWith(EAGAIN);
       const std::uint32_t i = done.front();
       done.pop_front();
       bufs[i].state = Buf::User;
       *b = bufs[i].info;
       b->type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-      b->memory = V4L2_MEMORY_MMAP;
+      b->memory = memory;
       calls.push_back("DQBUF " + std::to_string(i));
       return 0;
     }
@@ -266,8 +280,9 @@ void* FakeV4l2::mmap(void*, std::size_t length, int prot, int flags, int fd, off
     return MAP_FAILED;
   }
   const std::size_t i = static_cast<std::size_t>(offset) / 0x100000;
-  if (fd != kVideoFd || i >= bufs.size() || static_cast<std::size_t>(offset) % 0x100000 != 0 ||
-      length != bufs[i].info.length || !(flags & MAP_SHARED) || !(prot & PROT_READ)) {
+  if (fd != kVideoFd || memory != V4L2_MEMORY_MMAP || i >= bufs.size() ||
+      static_cast<std::size_t>(offset) % 0x100000 != 0 || length != bufs[i].info.length || !(flags & MAP_SHARED) ||
+      !(prot & PROT_READ)) {
     errno = EINVAL;
     return MAP_FAILED;
   }
@@ -291,6 +306,12 @@ int FakeV4l2::poll(pollfd* fds, nfds_t n, int timeout_ms) {
   if (n != 1 || fds[0].fd != kVideoFd) return failWith(EINVAL);
   if (vanished) {
     fds[0].revents = POLLERR | POLLHUP;
+    return 1;
+  }
+  if (streaming && incoming.empty() && done.empty()) {
+    // videobuf2: polling a streaming queue with no buffer queued reports an error at once.
+    calls.push_back("ERROR: poll with no buffer queued");
+    fds[0].revents = POLLERR;
     return 1;
   }
   if (done.empty() && onPoll) onPoll(*this);
