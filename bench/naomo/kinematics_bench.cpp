@@ -1,18 +1,24 @@
 // naomo kinematics benchmarks. Compare within one run (the machines are shared):
 //   BM_FkFiveChains (D-H, naokit) vs BM_FkFiveChainsUrdfProduct (plain reference) vs BM_FkFiveChainsKdl
-//   (KDL ChainFkSolverPos_recursive on the same model, host only); BM_LegIk vs BM_LegDls (the damped
+//   (KDL ChainFkSolverPos_recursive on the same model and end points; built natively and, where Debian's
+//   liborocos-kdl-dev:i386 is installed, for the Geode too); BM_LegIk vs BM_LegDls (the damped
 //   least-squares fallback on the same targets).
+// The KDL chains are built from the same model as naokit's, segment by segment in the way kdl_parser
+// builds them from a URDF (kdl_parser is not available for i386): one segment per URDF joint, fixed
+// ones included, the revolute axis turned into the parent frame. The setup checks them against
+// fkUnchecked (1e-9) before timing.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include "naomo/kinematics/ik.h"
 
 #if NAOMO_BENCH_KDL
+#include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/tree.hpp>
-#include <kdl_parser/kdl_parser.hpp>
+#include <memory>
 #endif
 
 using namespace naomo;
@@ -69,23 +75,51 @@ void BM_FkFiveChainsUrdfProduct(benchmark::State& s) {
 BENCHMARK(BM_FkFiveChainsUrdfProduct);
 
 #if NAOMO_BENCH_KDL
-void BM_FkFiveChainsKdl(benchmark::State& s) {
-  KDL::Tree tree;
-  if (!kdl_parser::treeFromFile(std::string(NAOMO_MODEL_DIR) + "/naoV50.urdf", tree)) {
-    s.SkipWithError("kdl_parser failed");
-    return;
+KDL::Frame toKdl(const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3d& r = t.linear();
+  return KDL::Frame(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
+                    KDL::Vector(t.translation().x(), t.translation().y(), t.translation().z()));
+}
+
+KDL::Chain kdlChain(const RobotModel& m, Chain c) {
+  KDL::Chain chain;
+  for (const JointModel* j : m.pathTo(chainEndLink(c))) {
+    const KDL::Frame origin = toKdl(j->origin);
+    if (j->fixed) {
+      chain.addSegment(KDL::Segment(j->child, KDL::Joint(j->name, KDL::Joint::None), origin));
+    } else {
+      const KDL::Vector axis = origin.M * KDL::Vector(j->axis.x(), j->axis.y(), j->axis.z());
+      chain.addSegment(KDL::Segment(j->child, KDL::Joint(j->name, origin.p, axis, KDL::Joint::RotAxis), origin));
+    }
   }
+  return chain;
+}
+
+void BM_FkFiveChainsKdl(benchmark::State& s) {
   std::vector<KDL::Chain> chains(5);
   std::vector<std::unique_ptr<KDL::ChainFkSolverPos_recursive>> solvers;
   std::vector<KDL::JntArray> q(5);
-  for (int k = 0; k < 5; ++k) {
-    tree.getChain("torso", chainEndLink(kFive[k]), chains[static_cast<std::size_t>(k)]);
-    solvers.push_back(std::make_unique<KDL::ChainFkSolverPos_recursive>(chains[static_cast<std::size_t>(k)]));
-    q[static_cast<std::size_t>(k)] = KDL::JntArray(chains[static_cast<std::size_t>(k)].getNrOfJoints());
+  for (std::size_t k = 0; k < 5; ++k) {
+    chains[k] = kdlChain(kin().model(), kFive[k]);
+    solvers.push_back(std::make_unique<KDL::ChainFkSolverPos_recursive>(chains[k]));
+    q[k] = KDL::JntArray(chains[k].getNrOfJoints());  // arms: + LHand/RHand, held at 0
   }
   const auto& cs = configs().q;
-  std::size_t i = 0;
   KDL::Frame f;
+  for (std::size_t k = 0; k < 5; ++k) {  // the same work: check the end points first
+    for (std::size_t j = 0; j < chainDof(kFive[k]); ++j) q[k](static_cast<unsigned>(j)) = cs[1][k][j];
+    solvers[k]->JntToCart(q[k], f);
+    const Eigen::Isometry3d t = kin().fkUnchecked(kFive[k], cs[1][k].data());
+    for (int r = 0; r < 3; ++r) {
+      double worst = std::fabs(t.translation()(r) - f.p(r));
+      for (int cc = 0; cc < 3; ++cc) worst = std::max(worst, std::fabs(t.linear()(r, cc) - f.M(r, cc)));
+      if (!(worst < 1e-9)) {
+        s.SkipWithError("the KDL chain does not reproduce naokit's FK");
+        return;
+      }
+    }
+  }
+  std::size_t i = 0;
   for (auto _ : s) {
     const auto& c = cs[i++ & 63];
     for (std::size_t k = 0; k < 5; ++k) {

@@ -100,11 +100,21 @@ class Kinematics {
     double sign[3];
     bool isPerm;
   };
+  // One D-H step of the hot path, C_i * RotZ(q_i) = RotX(alpha) TransX(a) RotZ(theta + q_i) TransZ(d): a fixed
+  // 2x2 update of columns 1 and 2 (cos and sin of alpha, snapped to 0 and +-1 where they are), two column
+  // multiples added to the position and one 2x2 update of columns 0 and 1 with the joint's sin and cos.
+  struct FastStep {
+    double ca, sa, a, d, theta;
+  };
   struct ChainData {
     DhChain dh;
     std::vector<Step> steps;  // steps[0] = base, steps[i] = C_{i+1}
     Eigen::Matrix3d endR;
     Eigen::Vector3d endP;
+    // The hot path's copy: base rotation (column-major) and position, steps 1..n-1, end.
+    double baseR[9], baseP[3], endRc[9], endPc[3];
+    std::array<FastStep, 6> fast{};
+    bool endIsTranslation = false;
     std::vector<std::size_t> path;   // indices of the URDF joints from the torso to the end link (copy-safe)
     std::array<int, 6> pathIndex{};  // position of each chain joint in path
   };

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "naomo/kinematics/fast_trig.h"
+
 namespace naomo {
 
 namespace {
@@ -233,34 +235,88 @@ void Kinematics::build(Chain c) {
   cd.dh.end = F[n - 1].inverse() * end0;
   cd.endR = cd.dh.end.linear();
   cd.endP = cd.dh.end.translation();
+
+  // The hot path's tables. Entries within 1e-12 of 0 or +-1 are snapped (right angles stay exact).
+  auto snap = [](double v) {
+    if (std::fabs(v) < kEps) return 0.0;
+    if (std::fabs(std::fabs(v) - 1) < kEps) return v > 0 ? 1.0 : -1.0;
+    return v;
+  };
+  for (int k = 0; k < 9; ++k) {
+    cd.baseR[k] = cd.steps[0].R(k % 3, k / 3);
+    cd.endRc[k] = snap(cd.endR(k % 3, k / 3));
+  }
+  for (int k = 0; k < 3; ++k) {
+    cd.baseP[k] = cd.steps[0].p(k);
+    cd.endPc[k] = cd.endP(k);
+  }
+  cd.endIsTranslation = cd.endR.isIdentity(kEps);
+  for (std::size_t i = 1; i < n; ++i) {
+    const DhRow& row = cd.dh.rows[i];
+    cd.fast[i] = {snap(std::cos(row.alpha)), snap(std::sin(row.alpha)), row.a, row.d, row.theta};
+  }
 }
 
 Eigen::Isometry3d Kinematics::fkUnchecked(Chain c, const double* q) const {
   const ChainData& cd = chains_[static_cast<std::size_t>(c)];
-  const std::size_t n = cd.steps.size();
-  Eigen::Matrix3d R = cd.steps[0].R;
-  Eigen::Vector3d p = cd.steps[0].p;
+  const std::size_t n = chainDof(c);
+  // R as three columns x, y, z (each 3 doubles), p the position.
+  double x0 = cd.baseR[0], x1 = cd.baseR[1], x2 = cd.baseR[2];
+  double y0 = cd.baseR[3], y1 = cd.baseR[4], y2 = cd.baseR[5];
+  double z0 = cd.baseR[6], z1 = cd.baseR[7], z2 = cd.baseR[8];
+  double p0 = cd.baseP[0], p1 = cd.baseP[1], p2 = cd.baseP[2];
+  // Every joint's sin and cos first: they do not depend on each other, so the CPU overlaps them, while
+  // interleaved with the rotation updates each one's latency (about 80 cycles) lay on the critical path
+  // (measured: a third less time for the same instructions).
+  double sv[6], cv[6];
+  sinCos(q[0], &sv[0], &cv[0]);
+  for (std::size_t i = 1; i < n; ++i) sinCos(q[i] + cd.fast[i].theta, &sv[i], &cv[i]);
+  double s = sv[0], co = cv[0];
   for (std::size_t i = 0;;) {
-    // RotZ(q_i)
-    const double s = std::sin(q[i]), co = std::cos(q[i]);
-    const Eigen::Vector3d c0 = R.col(0), c1 = R.col(1);
-    R.col(0) = co * c0 + s * c1;
-    R.col(1) = co * c1 - s * c0;
+    // R = R * RotZ(angle): x' = c x + s y, y' = c y - s x.
+    const double nx0 = co * x0 + s * y0, nx1 = co * x1 + s * y1, nx2 = co * x2 + s * y2;
+    y0 = co * y0 - s * x0;
+    y1 = co * y1 - s * x1;
+    y2 = co * y2 - s * x2;
+    x0 = nx0;
+    x1 = nx1;
+    x2 = nx2;
     if (++i == n) break;
-    const Step& st = cd.steps[i];
-    p += R * st.p;
-    if (st.isPerm) {
-      const Eigen::Matrix3d r0 = R;
-      R.col(0) = st.sign[0] * r0.col(st.perm[0]);
-      R.col(1) = st.sign[1] * r0.col(st.perm[1]);
-      R.col(2) = st.sign[2] * r0.col(st.perm[2]);
-    } else {
-      R = (R * st.R).eval();
+    const FastStep& st = cd.fast[i];
+    // R = R * RotX(alpha): y' = ca y + sa z, z' = ca z - sa y.
+    const double ny0 = st.ca * y0 + st.sa * z0, ny1 = st.ca * y1 + st.sa * z1, ny2 = st.ca * y2 + st.sa * z2;
+    z0 = st.ca * z0 - st.sa * y0;
+    z1 = st.ca * z1 - st.sa * y1;
+    z2 = st.ca * z2 - st.sa * y2;
+    y0 = ny0;
+    y1 = ny1;
+    y2 = ny2;
+    // TransX(a), then TransZ(d) (z is not changed by the RotZ between them).
+    p0 += st.a * x0 + st.d * z0;
+    p1 += st.a * x1 + st.d * z1;
+    p2 += st.a * x2 + st.d * z2;
+    s = sv[i];
+    co = cv[i];
+  }
+  const double* e = cd.endPc;
+  Eigen::Isometry3d out;
+  Eigen::Matrix4d& M = out.matrix();
+  M(0, 3) = p0 + x0 * e[0] + y0 * e[1] + z0 * e[2];
+  M(1, 3) = p1 + x1 * e[0] + y1 * e[1] + z1 * e[2];
+  M(2, 3) = p2 + x2 * e[0] + y2 * e[1] + z2 * e[2];
+  if (cd.endIsTranslation) {
+    M(0, 0) = x0, M(1, 0) = x1, M(2, 0) = x2;
+    M(0, 1) = y0, M(1, 1) = y1, M(2, 1) = y2;
+    M(0, 2) = z0, M(1, 2) = z1, M(2, 2) = z2;
+  } else {
+    const double* m = cd.endRc;  // column-major
+    for (int k = 0; k < 3; ++k) {
+      M(0, k) = x0 * m[3 * k] + y0 * m[3 * k + 1] + z0 * m[3 * k + 2];
+      M(1, k) = x1 * m[3 * k] + y1 * m[3 * k + 1] + z1 * m[3 * k + 2];
+      M(2, k) = x2 * m[3 * k] + y2 * m[3 * k + 1] + z2 * m[3 * k + 2];
     }
   }
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = p + R * cd.endP;
-  out.linear() = R * cd.endR;
+  M(3, 0) = 0, M(3, 1) = 0, M(3, 2) = 0, M(3, 3) = 1;
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "naomo/kinematics/bhuman2009.h"
@@ -71,8 +72,9 @@ struct Figures {
 };
 
 // interpolate: linear in time between the neighbouring joint samples; otherwise the latest sample at or
-// before the image.
-Figures compare(bool interpolate, bool validOnly) {
+// before the image. bhumanTorso: B-Human 2009's own torso convention (bhuman2009CameraToRobot); otherwise
+// naokit's TorsoSource::SupportFoot with the support foot from the foot sensors.
+Figures compare(bool interpolate, bool validOnly, bool bhumanTorso = false) {
   const std::string dir = naomo_test::dataDir() + "/bhuman2009";
   std::vector<std::string> jh, ih, sh;
   const auto joints = readCsv(dir + "/csv/joint_data_rad.csv", &jh);
@@ -139,7 +141,8 @@ Figures compare(bool interpolate, bool validOnly) {
     CameraMatrixOptions o;
     o.torsoSource = TorsoSource::SupportFoot;
     o.support = supportFootFromFsr(fp);
-    const Eigen::Isometry3d ours = cameraToRobot(kin, q, ImuAngles{}, calib, CameraId::Bottom, o);
+    const Eigen::Isometry3d ours = bhumanTorso ? bhuman2009CameraToRobot(kin, q, calib, CameraId::Bottom)
+                                               : cameraToRobot(kin, q, ImuAngles{}, calib, CameraId::Bottom, o);
     Eigen::Matrix3d theirs;
     for (int c = 0; c < 3; ++c) {
       for (int r = 0; r < 3; ++r) theirs(r, c) = img[ir00 + static_cast<std::size_t>(3 * c + r)];  // column-major
@@ -178,6 +181,32 @@ TEST(BHuman2009, CameraMatrixOnValidFrames) {
   // see docs/kinematics.md). This bound guards against regressions, it is not the aim.
   EXPECT_LT(median(f.pitch), 1.5);
   EXPECT_LT(median(f.rotation), 3.0);
+}
+
+TEST(BHuman2009, CameraMatrixWithTheirTorsoConvention) {
+  // Their torso orientation (mean of both legs, carpet factor, rotation vector without yaw; see
+  // bhuman2009.h) instead of the support sole flat on the ground. Medians improve, the maximum grows
+  // (frames with one foot in the air, where their filter's lag and our steady state differ): see
+  // docs/kinematics.md. Same bounds as above (the aim for the height, the regression guards).
+  const Figures f = compare(true, true, true);
+  ASSERT_EQ(f.frames, 138u);
+  report("valid frames, joints interpolated, B-Human 2009 torso convention", f);
+  EXPECT_LT(median(f.height), 10.0);
+  EXPECT_LT(median(f.pitch), 1.5);
+  EXPECT_LT(median(f.rotation), 3.0);
+  const Figures all = compare(true, false, true);
+  report("all 160 frames, joints interpolated, B-Human 2009 torso convention", all);
+  EXPECT_LT(median(all.height), 20.0);
+}
+
+TEST(BHuman2009, BadInput) {
+  const Kinematics kin(RobotModel::load(NaoVersion::V33, NAOMO_MODEL_DIR));
+  JointVector q{};
+  q[index(Joint::LKneePitch)] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(bhuman2009CameraToRobot(kin, q, Calibration{}, CameraId::Bottom), std::invalid_argument);
+  Calibration c;
+  c.bodyRoll = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(bhuman2009TorsoToRobot(kin, JointVector{}, c), std::invalid_argument);
 }
 
 TEST(BHuman2009, ReportAllFramesAndNearestSample) {
