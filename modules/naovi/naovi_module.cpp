@@ -5,9 +5,11 @@
 //      the recorded camera matrix `bhuman2009/CameraMatrix` (when replaying the B-Human 2009 log), the
 //      kinematics of the joint sensors `Sensors/Joints` (+ torso angles from `Sensors/Imu`), or the fixed
 //      pose of the parameters (what `naovi render` uses by default: 0.5 m high, pitch 0.25 rad);
-//   2. the horizon (CameraModel::horizon), the field boundary (findFieldBoundary with the LUT), the
-//      two-level scanline segmentation and its blobs (ScanlineSegmenter);
-//   3. detectFrame() (param.detect, default true): the detection pipeline, its Percepts published;
+//   2. detectFrame() (param.detect, default true): the detection pipeline, its Percepts published;
+//   3. the low level: the horizon, the field boundary and the two-level scanline segmentation of the
+//      pipeline's own stages (one segmentation per frame), or, with detection off (or failed), the
+//      same stages here (CameraModel::horizon, findFieldBoundary with the LUT, ScanlineSegmenter);
+//      the blobs of the runs (ScanlineBlobs, green skipped);
 //   4. the keys NaoVi/C/Horizon, FieldBoundary, Runs, Blobs, Samples, FrameSequence, FrameTimestampMs,
 //      Frames, Skipped, TimeUs, PoseSource, and Percepts, Ball, DetectUs, DetectError (docs/modules.md
 //      lists them with their layout).
@@ -160,7 +162,9 @@ class NaoViModule : public naokit::Module {
     std::uint64_t lastKeySeq = 0, lastFrameSeq = 0, nFrames = 0, nSkipped = 0;
     bool haveFrame = false, warned = false;
     int segW = 0, segH = 0;
-    std::unique_ptr<scan::ScanlineSegmenter> seg;
+    std::unique_ptr<scan::ScanlineSegmenter> seg;  // only when the pipeline is off or failed
+    scan::FieldBoundary fb;
+    scan::ScanlineBlobs blobsOf;
     naokit::FloatVectorWriter horizon, boundary;
     naokit::Writer<std::int32_t> runs, blobs, samples, sequence, framesOut, skippedOut;
     naokit::Writer<float> stampMs, timeUs;
@@ -248,29 +252,54 @@ class NaoViModule : public naokit::Module {
   void process(PerCamera& pc, const FrameBlob& blob) {
     const auto t0 = std::chrono::steady_clock::now();
     const naovi::ImageView& img = blob.image;
+    // (t0: the low level's time when it runs here.)
     if (pc.haveFrame && blob.sequence > pc.lastFrameSeq + 1) pc.nSkipped += blob.sequence - pc.lastFrameSeq - 1;
     pc.haveFrame = true;
     pc.lastFrameSeq = blob.sequence;
     std::string source;
     const geo::CameraModel camera(intrinsics(img), pose(pc.camera, source));
-    if (!pc.seg || pc.segW != img.width || pc.segH != img.height) {
-      pc.seg = std::make_unique<scan::ScanlineSegmenter>(img.width, img.height, scanCfg_);
-      pc.segW = img.width;
-      pc.segH = img.height;
-    }
-    const geo::Horizon h = camera.horizon();
-    scan::FieldBoundary fb;
-    if (bits_) {
-      const auto cls = scan::lutClassifier(*bits_);
-      fb = scan::findFieldBoundary(img, camera, cls, boundaryCfg_);
-      pc.seg->segment(img, fb, cls);
+    // With detection on, the pipeline's own horizon, boundary and scanline stages are the low level
+    // published here (the frame is segmented once); with detection off or failed, the same stages
+    // run here on the module's own segmenter.
+    const bool viaPipeline = detect_ && detectFrame(pc, img, camera, blob.sequence);
+    geo::Horizon h;
+    const scan::FieldBoundary* fbp;
+    const scan::ScanlineSegmenter* segp;
+    double us;
+    if (viaPipeline) {
+      const auto t1 = std::chrono::steady_clock::now();
+      const naovi::detect::Pipeline& pl = *pc.pipeline;
+      h = pl.horizon();
+      fbp = &pl.boundary();
+      segp = &pl.segmenter();
+      pc.blobsOf.form(*segp, boundaryCfg_.greenClass);
+      const auto& last = pl.times().last_ns;
+      us = 1e-3 * static_cast<double>(last[static_cast<int>(naovi::detect::Stage::Horizon)] +
+                                      last[static_cast<int>(naovi::detect::Stage::Boundary)] +
+                                      last[static_cast<int>(naovi::detect::Stage::Scanlines)]) +
+           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t1).count();
     } else {
-      const auto cls = scan::lutClassifier(*cube_);
-      fb = scan::findFieldBoundary(img, camera, cls, boundaryCfg_);
-      pc.seg->segment(img, fb, cls);
+      if (!pc.seg || pc.segW != img.width || pc.segH != img.height) {
+        pc.seg = std::make_unique<scan::ScanlineSegmenter>(img.width, img.height, scanCfg_);
+        pc.segW = img.width;
+        pc.segH = img.height;
+      }
+      h = camera.horizon();
+      if (bits_) {
+        const auto cls = scan::lutClassifier(*bits_);
+        pc.fb = scan::findFieldBoundary(img, camera, cls, boundaryCfg_);
+        pc.seg->segment(img, pc.fb, cls);
+      } else {
+        const auto cls = scan::lutClassifier(*cube_);
+        pc.fb = scan::findFieldBoundary(img, camera, cls, boundaryCfg_);
+        pc.seg->segment(img, pc.fb, cls);
+      }
+      pc.blobsOf.form(*pc.seg, boundaryCfg_.greenClass);
+      fbp = &pc.fb;
+      segp = pc.seg.get();
+      us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     }
-    pc.seg->makeBlobs(boundaryCfg_.greenClass);
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    const scan::FieldBoundary& fb = *fbp;
 
     const float hz[3] = {static_cast<float>(h.kase), static_cast<float>(h.line.vLeft),
                          static_cast<float>(h.line.vRight)};
@@ -286,15 +315,14 @@ class NaoViModule : public naokit::Module {
       b[5 + 2 * i] = used ? static_cast<float>(fb.v[static_cast<std::size_t>(i)]) : -1.0f;
     }
     pc.boundary.write(b, kBoundaryFloats, img.timestamp_us);
-    pc.runs.write(pc.seg->runCount());
-    pc.blobs.write(pc.seg->blobCount());
-    pc.samples.write(static_cast<std::int32_t>(pc.seg->samples()));
+    pc.runs.write(segp->runCount());
+    pc.blobs.write(pc.blobsOf.blobCount());
+    pc.samples.write(static_cast<std::int32_t>(segp->samples()));
     pc.stampMs.write(static_cast<float>(static_cast<double>(img.timestamp_us) * 1e-3));
     pc.timeUs.write(static_cast<float>(us));
     if (source != pc.lastPose) pc.pose.write(pc.lastPose = source);
     pc.skippedOut.write(static_cast<std::int32_t>(pc.nSkipped));
     ++pc.nFrames;
-    if (detect_) detectFrame(pc, img, camera, blob.sequence);
     // Written last: a reader that sees FrameSequence/Frames change sees this frame's results.
     pc.sequence.write(static_cast<std::int32_t>(blob.sequence));
     pc.framesOut.write(static_cast<std::int32_t>(pc.nFrames));
@@ -304,12 +332,12 @@ class NaoViModule : public naokit::Module {
   // The detection pipeline (include/naovi/detect/pipeline.h: blobs, ball, goals, lines, robots, visual
   // sonar) on this frame, its Percepts published as NaoVi/C/Percepts (JSON, the line format of
   // `naovi detect --json`) and NaoVi/C/Ball (found, u, v, radius, confidence), its time as DetectUs.
-  // The pipeline repeats the horizon, boundary and scanline stages above (its own instance, so the
-  // low-level keys stay exactly the library's scan results; on the robot the two should share them).
-  // An exception from the pipeline is published once in NaoVi/C/DetectError and detection stays off
-  // for that camera; the low level goes on.
-  void detectFrame(PerCamera& pc, const naovi::ImageView& img, const geo::CameraModel& camera, std::uint64_t seq) {
-    if (pc.detectFailed) return;
+  // Its horizon, boundary and scanline stages are also the low level that process() publishes (one
+  // segmentation per frame). An exception from the pipeline is published once in NaoVi/C/DetectError
+  // and detection stays off for that camera; the low level goes on, computed by process() itself.
+  // Returns true when the pipeline ran on this frame.
+  bool detectFrame(PerCamera& pc, const naovi::ImageView& img, const geo::CameraModel& camera, std::uint64_t seq) {
+    if (pc.detectFailed) return false;
     const auto t0 = std::chrono::steady_clock::now();
     try {
       if (!pc.pipeline || pc.pipeW != img.width || pc.pipeH != img.height) {
@@ -342,6 +370,7 @@ class NaoViModule : public naokit::Module {
     }
     pc.detectUs.write(
         static_cast<float>(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count()));
+    return !pc.detectFailed;
   }
 
   static constexpr std::size_t kPerceptsBytes = 16384;

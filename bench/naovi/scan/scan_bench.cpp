@@ -108,10 +108,12 @@ void BM_ScanPipeline(benchmark::State& st) {
 }
 BENCHMARK(BM_ScanPipeline)
     ->Args({4, 16, 1, 0})
-    ->Args({4, 16, 2, 0})
     ->Args({4, 16, 2, 32})
-    ->Args({8, 16, 2, 0})
-    ->Args({8, 16, 2, 32});
+    ->Args({4, 16, 4, 0})
+    ->Args({4, 16, 4, 16})
+    ->Args({8, 16, 4, 0})
+    ->Args({8, 16, 4, 16})
+    ->Args({8, 16, 4, 32});
 
 // The plain column walk through the per-pixel classifier (segmentReference), same settings.
 void BM_ScanPipelineReference(benchmark::State& st) {

@@ -110,17 +110,23 @@ FieldBoundary findFieldBoundary(const ImageView& img, const geometry::CameraMode
       const double hv = h.line.at(u + 0.5, img.width);
       v0 = hv <= 0 ? 0 : hv >= img.height ? img.height : static_cast<int>(hv);
     }
-    int run = 0;
+    // The first run of minGreenRun green rows from v0 down, sampling every m = minGreenRun-th row
+    // (rows v0 + m - 1, v0 + 2m - 1, ...: every run of m rows holds exactly one of them); at a green
+    // sample, the run around it is measured row by row. Same result as testing every row.
+    const int m = cfg.minGreenRun;
     const ColumnWalker<Classifier> col(img, cls, u, 1);
-    col.walk(v0, img.height, [&](int v, ClassIndex c) {
-      if (c != cfg.greenClass) {
-        run = 0;
-        return true;
+    for (int r = v0 + m - 1; r < img.height; r += m) {
+      if (col.at(r) != cfg.greenClass) continue;
+      int a = r;
+      while (a > v0 && col.at(a - 1) == cfg.greenClass) --a;
+      int e = r + 1;  // one past the green rows counted from a
+      while (e - a < m && e < img.height && col.at(e) == cfg.greenClass) ++e;
+      if (e - a >= m) {
+        fb.v[i] = a;
+        break;
       }
-      if (++run < cfg.minGreenRun) return true;
-      fb.v[i] = v - cfg.minGreenRun + 1;
-      return false;
-    });
+      // A shorter run [a, e): the next sample r + m is past it, and inside any run of m from e + 1 on.
+    }
   }
   fitFieldBoundary(fb, cfg, &camera);
   return fb;

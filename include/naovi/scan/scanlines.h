@@ -8,6 +8,10 @@
 // above the carpet). Along each, runs (start row, end row exclusive, class) of equal class. Blobs join
 // runs of one class on neighbouring scanlines of one level whose row ranges overlap.
 //
+// Sampling along a scanline: the grid rows (below the boundary the first `fineRows` rows every row,
+// then every `step` rows; above it every `step` rows) and, with `refine`, the rows between two grid
+// samples of different class, so that edges are exact (ScanlineConfig). samples() counts both.
+//
 // Hot path: every buffer is sized in the constructor for the image size; segment() allocates nothing.
 // The run buffer holds one run per possible sample of every scanline, so it cannot overflow;
 // `truncated` stays for callers and is always false.
@@ -41,7 +45,7 @@ struct Blob {
   ClassIndex cls = 0;
   int uMin = 0, uMax = 0, vMin = 0, vMax = 0;  // inclusive bounds in luma-sample coordinates
   int runs = 0;
-  long samples = 0;  // classified samples in the blob's runs
+  long samples = 0;  // classified grid samples in the blob's runs (refinement rows not counted)
 };
 
 struct ScanlineConfig {
@@ -52,6 +56,11 @@ struct ScanlineConfig {
   // every `step` rows: far objects are small and sit just under the boundary (docs/vision.md,
   // Performance, measures what a coarse step loses there). 0: every `step` rows throughout.
   int fineRows = 0;
+  // Where two consecutive grid samples (`step` rows apart) differ in class, the rows between them are
+  // classified too: every edge is then found to the row, and a run is missed only when it lies wholly
+  // between two grid samples of one class (so every run of at least `step` rows is found, with its
+  // exact start and end). false: the runs' edges lie on the grid rows (the old behaviour).
+  bool refine = true;
 };
 
 class ScanlineSegmenter {
@@ -80,6 +89,10 @@ class ScanlineSegmenter {
   long samples() const { return samples_; }  // pixels classified by the last segment()
   bool truncated() const { return truncated_; }
   const ScanlineConfig& config() const { return cfg_; }
+  // Capacity of the run buffer: runCount() never exceeds it (one run per row of every scanline).
+  std::size_t maxRuns() const { return runs_.size(); }
+  // Grid samples of scanline s in rows [a, b) (refinement rows not counted).
+  long samplesIn(const Scanline& s, int a, int b) const;
 
  private:
   void check(const ImageView& img) const;
@@ -89,8 +102,16 @@ class ScanlineSegmenter {
   int coarseFrom(const Scanline& s) const {
     return s.level == 0 && cfg_.fineRows > 0 ? s.vTop + cfg_.fineRows : s.vTop;
   }
-  // Samples of scanline s in rows [a, b).
-  long samplesIn(const Scanline& s, int a, int b) const;
+  // Grid samples of scanline s (vTop < vBottom): the fine rows (at least vTop), then every step-th row.
+  long gridSamples(const Scanline& s) const {
+    const int f = coarseFrom(s), fineEnd = std::min(f, s.vBottom), coarse0 = f > s.vTop ? f : s.vTop + cfg_.step;
+    return std::max(fineEnd - s.vTop, 1) + (coarse0 < s.vBottom ? (s.vBottom - 1 - coarse0) / cfg_.step + 1 : 0);
+  }
+  // One scanline's runs into out (returns the end); adds the refinement rows to samples_.
+  template <class Classifier>
+  Run* walkPlain(const ImageView& img, const Classifier& cls, const Scanline& s, Run* out);
+  template <int OY, int OU, int OV, class Classifier>
+  Run* walkColumn(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride, const Scanline& s, Run* out);
   std::vector<long> runSamples_;  // samples per run (makeBlobs)
   ScanlineConfig cfg_;
   std::size_t perLine_ = 0;  // run slots per scanline
@@ -103,6 +124,22 @@ class ScanlineSegmenter {
   int nRuns_ = 0, nBlobs_ = 0;
   long samples_ = 0;
   bool truncated_ = false;
+};
+
+// Blobs of a segmenter's runs, into buffers of its own: the same as ScanlineSegmenter::makeBlobs, for
+// a segmenter that is shared read-only (e.g. the detection pipeline's). Sized for seg on first use
+// (or when seg.maxRuns() grows); then allocates nothing.
+class ScanlineBlobs {
+ public:
+  void form(const ScanlineSegmenter& seg, ClassIndex skipClass = 0);
+  const Blob* blobs() const { return blobs_.data(); }
+  int blobCount() const { return nBlobs_; }
+
+ private:
+  std::vector<int> parent_, blobOf_;
+  std::vector<long> runSamples_;
+  std::vector<Blob> blobs_;
+  int nBlobs_ = 0;
 };
 
 // Full-image classification into a class map (one byte per luma sample, row-major, width bytes a row).
@@ -157,6 +194,34 @@ class GridSegmenter {
 void checkSegmenterSize(const ImageView& img, int width, int height, const char* who);
 
 template <class Classifier>
+Run* ScanlineSegmenter::walkPlain(const ImageView& img, const Classifier& cls, const Scanline& s, Run* out) {
+  const int f = coarseFrom(s), step = cfg_.step;
+  ClassIndex cur = cls(img, s.u, s.vTop);
+  int start = s.vTop;
+  auto emit = [&](int v, ClassIndex c) {
+    *out++ = Run{static_cast<std::int16_t>(s.u), static_cast<std::int16_t>(start), static_cast<std::int16_t>(v), cur,
+                 s.level};
+    cur = c;
+    start = v;
+  };
+  // The grid rows one after the other; where the class differs from the previous grid row's and the
+  // two are more than one row apart, the rows between them first (refine).
+  for (int prev = s.vTop, v = s.vTop + (s.vTop < f ? 1 : step); v < s.vBottom; prev = v, v += v < f ? 1 : step) {
+    const ClassIndex c = cls(img, s.u, v);
+    if (c == cur) continue;
+    if (cfg_.refine)
+      for (int r = prev + 1; r < v; ++r) {
+        ++samples_;
+        const ClassIndex cr = cls(img, s.u, r);
+        if (cr != cur) emit(r, cr);
+      }
+    if (c != cur) emit(v, c);
+  }
+  emit(s.vBottom, cur);
+  return out;
+}
+
+template <class Classifier>
 void ScanlineSegmenter::segmentReference(const ImageView& img, const FieldBoundary& fb, const Classifier& cls) {
   check(img);
   setBounds(fb);
@@ -164,88 +229,129 @@ void ScanlineSegmenter::segmentReference(const ImageView& img, const FieldBounda
     s.firstRun = nRuns_;
     s.runCount = 0;
     if (s.vTop >= s.vBottom) continue;
-    const int f = coarseFrom(s);
-    ClassIndex cur = cls(img, s.u, s.vTop);
-    int start = s.vTop;
-    for (int v = s.vTop;;) {
-      ++samples_;
-      v += v < f ? 1 : cfg_.step;
-      if (v >= s.vBottom) break;
-      const ClassIndex c = cls(img, s.u, v);
-      if (c == cur) continue;
-      runs_[nRuns_++] = Run{static_cast<std::int16_t>(s.u), static_cast<std::int16_t>(start),
-                            static_cast<std::int16_t>(v), cur, s.level};
-      ++s.runCount;
-      cur = c;
-      start = v;
-    }
-    runs_[nRuns_++] = Run{static_cast<std::int16_t>(s.u), static_cast<std::int16_t>(start),
-                          static_cast<std::int16_t>(s.vBottom), cur, s.level};
-    ++s.runCount;
+    samples_ += gridSamples(s);
+    Run* const first = runs_.data() + nRuns_;
+    s.runCount = static_cast<int>(walkPlain(img, cls, s, first) - first);
+    nRuns_ += s.runCount;
   }
+}
+
+// The state of one scanline's walk that only the (rare) class changes touch: kept out of the sample
+// loop's registers.
+struct ColumnRuns {
+  Run* out;
+  int start;
+  ClassIndex cur;
+  std::uint8_t level;
+  std::int16_t u;
+  long refined;  // rows sampled by refinement
+  void emit(int v, ClassIndex c) {
+    *out++ = Run{u, static_cast<std::int16_t>(start), static_cast<std::int16_t>(v), cur, level};
+    cur = c;
+    start = v;
+  }
+};
+
+// The rows [v0, vEnd) one by one from key `key` (the key of row v0 - 1); returns the last row's key.
+template <int OY, int OU, int OV, class Classifier, class Key>
+Key scanRows(ColumnRuns& st, const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride, int v0, int vEnd,
+             Key key) {
+  using SK = ScanKey<Classifier>;
+  const std::uint8_t* q = col + static_cast<std::ptrdiff_t>(v0) * stride;
+  for (int v = v0; v < vEnd; ++v, q += stride) {
+    const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
+    if (k == key) continue;
+    key = k;
+    const ClassIndex c = SK::classOf(cls, k);
+    if (c != st.cur) st.emit(v, c);
+  }
+  return key;
+}
+
+// A new key k at grid row v (the previous grid row is prev, whose key was `key`): a run starts where
+// the class changes; with refinement the rows between prev and v are scanned first for the exact edge.
+template <int OY, int OU, int OV, class Classifier, class Key>
+__attribute__((noinline)) Key keyChanged(ColumnRuns& st, const Classifier& cls, const std::uint8_t* col,
+                                         std::ptrdiff_t stride, int prev, int v, Key key, Key k, bool refine) {
+  using SK = ScanKey<Classifier>;
+  const ClassIndex c = SK::classOf(cls, k);
+  if (c == st.cur) return k;
+  if (refine && v - prev > 1) {
+    st.refined += v - prev - 1;
+    scanRows<OY, OU, OV>(st, cls, col, stride, prev + 1, v, key);
+    if (c == st.cur) return k;
+  }
+  st.emit(v, c);
+  return k;
+}
+
+template <int OY, int OU, int OV, class Classifier>
+Run* ScanlineSegmenter::walkColumn(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride,
+                                   const Scanline& s, Run* out) {
+  using SK = ScanKey<Classifier>;
+  using Key = decltype(SK::key(cls, 0, 0, 0));
+  const int step = cfg_.step;
+  // Grid rows: vTop, vTop + 1 .. fineEnd - 1 (the fine part), then coarse0, coarse0 + step, ...
+  const int f = coarseFrom(s);
+  const int fineEnd = std::min(f, s.vBottom);
+  const int coarse0 = f > s.vTop ? f : s.vTop + step;
+  const std::uint8_t* p = col + static_cast<std::ptrdiff_t>(s.vTop) * stride;
+  Key key = SK::key(cls, p[OY], p[OU], p[OV]);
+  ColumnRuns st{out, s.vTop, SK::classOf(cls, key), s.level, static_cast<std::int16_t>(s.u), 0};
+  key = scanRows<OY, OU, OV>(st, cls, col, stride, s.vTop + 1, fineEnd, key);
+  if (coarse0 < s.vBottom) {
+    // The sample loop: three byte loads, three table loads, a compare; everything else is in
+    // keyChanged.
+    const std::ptrdiff_t inc = stride * step;
+    const std::uint8_t* q = col + static_cast<std::ptrdiff_t>(coarse0) * stride;
+    const bool refine = cfg_.refine;
+    int v = coarse0;
+    if (v < s.vBottom) {
+      const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
+      if (k != key)
+        key = keyChanged<OY, OU, OV>(st, cls, col, stride, f > s.vTop ? fineEnd - 1 : s.vTop, v, key, k, refine);
+      v += step;
+      q += inc;
+    }
+    for (const int vEnd = s.vBottom; v < vEnd; v += step, q += inc) {
+      const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
+      if (__builtin_expect(k != key, 0))
+        key = keyChanged<OY, OU, OV>(st, cls, col, stride, v - step, v, key, k, refine);
+    }
+  }
+  st.emit(s.vBottom, st.cur);
+  samples_ += st.refined;
+  return st.out;
 }
 
 template <class Classifier>
 void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, const Classifier& cls) {
   check(img);
   setBounds(fb);
-  const int step = cfg_.step;
   const bool yuyv = img.format == PixelFormat::YUYV;
   for (Scanline& s : lines_) {
     s.firstRun = nRuns_;
     s.runCount = 0;
     if (s.vTop >= s.vBottom) continue;
-    samples_ += samplesIn(s, s.vTop, s.vBottom);
-    Run* out = runs_.data() + nRuns_;
-    const std::int16_t su = static_cast<std::int16_t>(s.u);
-    const std::uint8_t level = s.level;
-    // Rows vTop + 1 .. fineEnd - 1 every row, then coarse0, coarse0 + step, ... (vTop is the first sample).
-    const int f = coarseFrom(s);
-    const int fineEnd = std::min(f, s.vBottom);
-    const int coarse0 = f > s.vTop ? f : s.vTop + step;
-    int start = s.vTop;
-    ClassIndex cur;
+    samples_ += gridSamples(s);
+    Run* const first = runs_.data() + nRuns_;
+    Run* out = first;
     if constexpr (Classifier::kFromYuv) {
-      // Y, U, V of this luma sample within its macropixel.
-      const int yOff = 2 * (s.u & 1) + (yuyv ? 0 : 1), cbOff = yuyv ? 1 : 0, crOff = yuyv ? 3 : 2;
+      // Byte offsets of Y, U, V of this luma sample within its macropixel are template arguments, so
+      // that the loop addresses them as immediates.
       const std::uint8_t* col = img.data + 4 * (s.u / 2);
-      using SK = ScanKey<Classifier>;
-      const std::uint8_t* p = col + static_cast<std::ptrdiff_t>(s.vTop) * img.stride;
-      auto curKey = SK::key(cls, p[yOff], p[cbOff], p[crOff]);
-      cur = SK::classOf(cls, curKey);
-      auto walk = [&](int v0, int vEnd, int dv) {
-        const std::ptrdiff_t inc = static_cast<std::ptrdiff_t>(img.stride) * dv;
-        const std::uint8_t* q = col + static_cast<std::ptrdiff_t>(v0) * img.stride;
-        for (int v = v0; v < vEnd; v += dv, q += inc) {
-          const auto k = SK::key(cls, q[yOff], q[cbOff], q[crOff]);
-          if (k == curKey) continue;
-          curKey = k;
-          const ClassIndex c = SK::classOf(cls, k);
-          if (c == cur) continue;
-          *out++ = Run{su, static_cast<std::int16_t>(start), static_cast<std::int16_t>(v), cur, level};
-          cur = c;
-          start = v;
-        }
-      };
-      walk(s.vTop + 1, fineEnd, 1);
-      walk(coarse0, s.vBottom, step);
+      const bool odd = (s.u & 1) != 0;
+      if (yuyv)
+        out =
+            odd ? walkColumn<2, 1, 3>(cls, col, img.stride, s, out) : walkColumn<0, 1, 3>(cls, col, img.stride, s, out);
+      else
+        out =
+            odd ? walkColumn<3, 0, 2>(cls, col, img.stride, s, out) : walkColumn<1, 0, 2>(cls, col, img.stride, s, out);
     } else {
       (void)yuyv;
-      cur = cls(img, s.u, s.vTop);
-      auto walk = [&](int v0, int vEnd, int dv) {
-        for (int v = v0; v < vEnd; v += dv) {
-          const ClassIndex c = cls(img, s.u, v);
-          if (c == cur) continue;
-          *out++ = Run{su, static_cast<std::int16_t>(start), static_cast<std::int16_t>(v), cur, level};
-          cur = c;
-          start = v;
-        }
-      };
-      walk(s.vTop + 1, fineEnd, 1);
-      walk(coarse0, s.vBottom, step);
+      out = walkPlain(img, cls, s, out);
     }
-    *out++ = Run{su, static_cast<std::int16_t>(start), static_cast<std::int16_t>(s.vBottom), cur, level};
-    s.runCount = static_cast<int>(out - (runs_.data() + nRuns_));
+    s.runCount = static_cast<int>(out - first);
     nRuns_ += s.runCount;
   }
 }

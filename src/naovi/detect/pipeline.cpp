@@ -79,7 +79,7 @@ Pipeline::Pipeline(int width, int height, const color::Classifier& lut, const Pi
       cfg_(cfg),
       ids_(ClassIds::fromLut(lut)),
       seg_(width, height, cfg.scan),
-      blobs_(static_cast<int>(seg_.scanlines().size()) * (height / std::max(cfg.scan.step, 1) + 2)),
+      blobs_(static_cast<int>(seg_.maxRuns())),
       ball_(cfg.ball),
       fallbackCamera_(downwardCamera(width, height)),
       others_(std::make_unique<Others>()) {

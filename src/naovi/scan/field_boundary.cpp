@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -86,24 +87,32 @@ void fitFieldBoundary(FieldBoundary& fb, const FieldBoundaryConfig& cfg, const g
   fb.status = FieldBoundary::Status::Found;
   fitLine(fb, use, fb.regression);
 
-  // RANSAC, exhaustive over pairs.
+  // RANSAC, exhaustive over pairs (the found points packed into arrays, consensus sets as bit masks).
+  int idx[FieldBoundary::kMaxScanlines];
+  double pu[FieldBoundary::kMaxScanlines], pv[FieldBoundary::kMaxScanlines];
+  int n = 0;
+  for (int i = 0; i < fb.scanlines; ++i)
+    if (use[i]) {
+      idx[n] = i;
+      pu[n] = fb.u[i] + 0.5;
+      pv[n] = fb.v[i];
+      ++n;
+    }
   int bestCount = -1;
   double bestResid = 0;
-  bool bestSet[FieldBoundary::kMaxScanlines] = {};
-  for (int a = 0; a < fb.scanlines; ++a) {
-    if (!use[a]) continue;
-    for (int b = a + 1; b < fb.scanlines; ++b) {
-      if (!use[b]) continue;
-      const double ua = fb.u[a] + 0.5, ub = fb.u[b] + 0.5;
-      const double slope = (fb.v[b] - fb.v[a]) / (ub - ua);
+  std::uint32_t bestMask = 0;
+  const double thr = cfg.inlierThreshold;
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const double ua = pu[a], va = pv[a];
+      const double slope = (pv[b] - va) / (pu[b] - ua);
       int count = 0;
       double resid = 0;
-      bool set[FieldBoundary::kMaxScanlines] = {};
-      for (int i = 0; i < fb.scanlines; ++i) {
-        if (!use[i]) continue;
-        const double r = std::abs(fb.v[a] + slope * (fb.u[i] + 0.5 - ua) - fb.v[i]);
-        if (r <= cfg.inlierThreshold) {
-          set[i] = true;
+      std::uint32_t mask = 0;
+      for (int k = 0; k < n; ++k) {
+        const double r = std::abs(va + slope * (pu[k] - ua) - pv[k]);
+        if (r <= thr) {
+          mask |= 1u << k;
           ++count;
           resid += r;
         }
@@ -111,10 +120,12 @@ void fitFieldBoundary(FieldBoundary& fb, const FieldBoundaryConfig& cfg, const g
       if (count > bestCount || (count == bestCount && resid < bestResid)) {
         bestCount = count;
         bestResid = resid;
-        std::copy(set, set + FieldBoundary::kMaxScanlines, bestSet);
+        bestMask = mask;
       }
     }
   }
+  bool bestSet[FieldBoundary::kMaxScanlines] = {};
+  for (int k = 0; k < n; ++k) bestSet[idx[k]] = (bestMask >> k) & 1u;
   if (!fitLine(fb, bestSet, fb.ransac)) fb.ransac = fb.regression;
   for (int i = 0; i < fb.scanlines; ++i) fb.inlier[i] = bestSet[i];
 

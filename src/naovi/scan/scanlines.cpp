@@ -111,8 +111,10 @@ ScanlineSegmenter::ScanlineSegmenter(int width, int height, const ScanlineConfig
       lines_.push_back(s);
     }
   }
-  // At most one run per sample: a scanline of `height` rows has at most height / step + 1 samples.
-  perLine_ = static_cast<std::size_t>(std::min(std::max(cfg.fineRows, 0), height) + height / cfg.step + 2);
+  // At most one run per sample: a scanline of `height` rows has at most height / step + 1 grid samples
+  // (plus the fine rows), and with refinement at most one sample per row.
+  perLine_ = cfg.refine ? static_cast<std::size_t>(height) + 2
+                        : static_cast<std::size_t>(std::min(std::max(cfg.fineRows, 0), height) + height / cfg.step + 2);
   runs_.resize(lines_.size() * perLine_);
   parent_.resize(runs_.size());
   blobOf_.resize(runs_.size());
@@ -146,14 +148,24 @@ void ScanlineSegmenter::setBounds(const FieldBoundary& fb) {
   nBlobs_ = 0;
   samples_ = 0;
   truncated_ = false;
+  // FieldBoundary::at and limitAt, with the line models' terms taken out of the loop (the same
+  // expressions, so the same rows); the representative model through at().
+  const bool found = fb.status == FieldBoundary::Status::Found;
+  const bool linear = found && fb.model != FieldBoundaryConfig::Model::Representative;
+  const geometry::ImageLine& line = fb.model == FieldBoundaryConfig::Model::Regression ? fb.regression : fb.ransac;
+  const double l0 = line.vLeft, ld = line.vRight - line.vLeft;
+  const double m0 = fb.limit.vLeft, md = fb.limit.vRight - fb.limit.vLeft;
+  const double w = fb.width, h = fb.height;
+  auto clampRow = [h](double v) { return std::min(std::max(v, 0.0), h); };
   for (Scanline& s : lines_) {
     const double uc = s.u + 0.5;
-    const int boundary = static_cast<int>(fb.at(uc));
+    const double bv = !found ? h : linear ? clampRow(l0 + ld * uc / w) : fb.at(uc);
+    const int boundary = static_cast<int>(bv);
     if (s.level == 0) {
       s.vTop = boundary;
       s.vBottom = height_;
     } else {
-      s.vTop = static_cast<int>(fb.limitAt(uc));
+      s.vTop = static_cast<int>(found ? std::min(clampRow(m0 + md * uc / w), bv) : h);
       s.vBottom = boundary;
     }
     s.firstRun = nRuns_;
@@ -161,20 +173,38 @@ void ScanlineSegmenter::setBounds(const FieldBoundary& fb) {
   }
 }
 
-void ScanlineSegmenter::makeBlobs(ClassIndex skipClass) {
-  for (int i = 0; i < nRuns_; ++i) parent_[i] = i;
-  for (std::size_t k = 0; k + 1 < lines_.size(); ++k) {
-    const Scanline& a = lines_[k];
-    const Scanline& b = lines_[k + 1];
+namespace {
+void scanlineBlobs(const ScanlineSegmenter& seg, ClassIndex skipClass, std::vector<int>& parent,
+                   std::vector<int>& blobOf, std::vector<long>& runSamples, std::vector<Blob>& blobs, int& nBlobs) {
+  const int nRuns = seg.runCount();
+  const Run* runs = seg.runs();
+  const auto& lines = seg.scanlines();
+  for (int i = 0; i < nRuns; ++i) parent[i] = i;
+  for (std::size_t k = 0; k + 1 < lines.size(); ++k) {
+    const Scanline& a = lines[k];
+    const Scanline& b = lines[k + 1];
     if (a.level != b.level) continue;
-    joinNeighbours(runs_.data(), a.firstRun, a.firstRun + a.runCount, b.firstRun, b.firstRun + b.runCount, skipClass,
-                   parent_);
+    joinNeighbours(runs, a.firstRun, a.firstRun + a.runCount, b.firstRun, b.firstRun + b.runCount, skipClass, parent);
   }
-  for (const Scanline& s : lines_)
+  for (const Scanline& s : lines)
     for (int i = s.firstRun; i < s.firstRun + s.runCount; ++i)
-      runSamples_[i] = samplesIn(s, runs_[i].start, runs_[i].end);
-  nBlobs_ =
-      collectBlobs(runs_.data(), nRuns_, skipClass, true, cfg_.step, parent_, blobOf_, blobs_, runSamples_.data());
+      runSamples[i] = seg.samplesIn(s, runs[i].start, runs[i].end);
+  nBlobs = collectBlobs(runs, nRuns, skipClass, true, seg.config().step, parent, blobOf, blobs, runSamples.data());
+}
+}  // namespace
+
+void ScanlineSegmenter::makeBlobs(ClassIndex skipClass) {
+  scanlineBlobs(*this, skipClass, parent_, blobOf_, runSamples_, blobs_, nBlobs_);
+}
+
+void ScanlineBlobs::form(const ScanlineSegmenter& seg, ClassIndex skipClass) {
+  if (parent_.size() < seg.maxRuns()) {
+    parent_.resize(seg.maxRuns());
+    blobOf_.resize(seg.maxRuns());
+    runSamples_.resize(seg.maxRuns());
+    blobs_.resize(seg.maxRuns());
+  }
+  scanlineBlobs(seg, skipClass, parent_, blobOf_, runSamples_, blobs_, nBlobs_);
 }
 
 RunLengthSegmenter::RunLengthSegmenter(int width, int height) : width_(width), height_(height) {

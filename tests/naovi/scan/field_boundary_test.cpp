@@ -197,3 +197,58 @@ TEST(FieldBoundary, FitOnGivenPoints) {
 
 }  // namespace
 }  // namespace naovi::scan
+
+namespace naovi::scan {
+namespace {
+
+// findFieldBoundary samples every minGreenRun-th row and measures the run around a green sample: the
+// points must be those of the plain walk (every row from the horizon down, the first run of
+// minGreenRun green rows), on noisy frames (broken green runs) and random class maps.
+TEST(FieldBoundary, SampledWalkFindsThePlainWalksPoints) {
+  int compared = 0, found = 0;
+  auto plain = [](const ImageView& img, const geometry::CameraModel& cam, const auto& cls, int u, int m) {
+    const geometry::Horizon h = cam.horizon();
+    if (h.kase == geometry::Horizon::Case::ImageAboveHorizon) return -1;
+    int v0 = 0;
+    if (h.kase == geometry::Horizon::Case::InsideImage && !h.vertical && h.groundBelow) {
+      const double hv = h.line.at(u + 0.5, img.width);
+      v0 = hv <= 0 ? 0 : hv >= img.height ? img.height : static_cast<int>(hv);
+    }
+    for (int v = v0, run = 0; v < img.height; ++v) {
+      run = cls(img, u, v) == 1 ? run + 1 : 0;
+      if (run == m) return v - m + 1;
+    }
+    return -1;
+  };
+  for (int i = 0; i < 4; ++i) {
+    render::Scene s;
+    s.observer = Eigen::Vector3d(-1.0 + 0.6 * i, 0.3 * i - 0.5, 0.4 * i);
+    s.effects.noiseSigma = 3.0 * i;
+    const Rendered r = renderFrame(s, naoCamera(0.1 * i - 0.15, 0.1 + 0.05 * i));
+    // A class map with scattered non-green rows, so that runs of every length occur.
+    std::vector<std::uint8_t> holes = r.truth.classes;
+    std::uint32_t seed = 12345u + static_cast<std::uint32_t>(i);
+    for (auto& c : holes) {
+      seed = seed * 1664525u + 1013904223u;
+      if ((seed >> 24) < 90) c = 0;
+    }
+    const ClassMapClassifier cmaps[2] = {exact(r), ClassMapClassifier{holes.data(), r.truth.width}};
+    for (const ClassMapClassifier& cls : cmaps)
+      for (int m = 1; m <= 5; ++m) {
+        FieldBoundaryConfig cfg;
+        cfg.minGreenRun = m;
+        cfg.scanlines = 16;
+        const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, cls, cfg);
+        for (int k = 0; k < fb.scanlines; ++k) {
+          EXPECT_EQ(fb.v[k], plain(r.image.view(), r.camera, cls, fb.u[k], m)) << "scene " << i << " m " << m;
+          ++compared;
+          found += fb.v[k] >= 0;
+        }
+      }
+  }
+  EXPECT_EQ(compared, 4 * 2 * 5 * 16);
+  EXPECT_GT(found, compared / 2);
+}
+
+}  // namespace
+}  // namespace naovi::scan

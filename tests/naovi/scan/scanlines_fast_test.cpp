@@ -127,12 +127,14 @@ TEST(ScanlineSegmenterFast, SameRunsAsTheReferenceWalk) {
 }
 
 // With a fine part below the boundary: the sample rows are vTop .. vTop + fineRows - 1, then every
-// step-th row; blob sample counts follow that pattern.
+// step-th row; blob sample counts follow that pattern (without refinement: the runs' edges are on the
+// grid rows).
 TEST(ScanlineSegmenterFast, FineRowsSamplePatternAndBlobSamples) {
   const Rendered r = scenes()[0];
   const ClassMapClassifier exact{r.truth.classes.data(), r.truth.width};
   const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact);
-  const ScanlineConfig cfg{4, 16, 3, 10};
+  ScanlineConfig cfg{4, 16, 3, 10};
+  cfg.refine = false;
   ScanlineSegmenter seg(320, 240, cfg);
   seg.segment(r.image.view(), fb, exact);
   seg.makeBlobs(0);
@@ -158,6 +160,50 @@ TEST(ScanlineSegmenterFast, FineRowsSamplePatternAndBlobSamples) {
   EXPECT_THROW(ScanlineSegmenter(320, 240, ScanlineConfig{4, 16, 2, -1}), std::invalid_argument);
 }
 
+// With refinement (the default), a coarse step keeps the exact edges: every run starts on a row of its
+// class right after a row of the previous run's class, every edge is also an edge of the step-1 walk,
+// and the samples are the grid rows plus the rows of the refined intervals (fewer than step 1 takes).
+TEST(ScanlineSegmenterFast, RefinedRunsHaveExactEdges) {
+  for (const Rendered& r : scenes()) {
+    const ClassMapClassifier exact{r.truth.classes.data(), r.truth.width};
+    const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact);
+    for (const ScanlineConfig cfg : {ScanlineConfig{4, 16, 4}, ScanlineConfig{4, 16, 3, 12}, ScanlineConfig{8, 8, 7}}) {
+      SCOPED_TRACE(::testing::Message() << cfg.step << "/" << cfg.fineRows);
+      ScanlineSegmenter one(320, 240, ScanlineConfig{cfg.lowerSpacing, cfg.upperSpacing, 1});
+      one.segment(r.image.view(), fb, exact);
+      ScanlineSegmenter seg(320, 240, cfg);
+      seg.segment(r.image.view(), fb, exact);
+      ScanlineConfig gridOnly = cfg;
+      gridOnly.refine = false;
+      ScanlineSegmenter grid(320, 240, gridOnly);
+      grid.segment(r.image.view(), fb, exact);
+      EXPECT_GT(seg.samples(), grid.samples());
+      EXPECT_LT(seg.samples(), one.samples());
+      int edges = 0, offGrid = 0;
+      for (std::size_t k = 0; k < seg.scanlines().size(); ++k) {
+        const Scanline& s = seg.scanlines()[k];
+        const Scanline& t = one.scanlines()[k];
+        ASSERT_EQ(s.u, t.u);
+        for (int i = 0; i < s.runCount; ++i) {
+          const scan::Run& run = seg.runs()[s.firstRun + i];
+          EXPECT_EQ(run.start, i == 0 ? s.vTop : seg.runs()[s.firstRun + i - 1].end);
+          EXPECT_LT(run.start, run.end);
+          EXPECT_EQ(run.cls, r.truth.classes[run.start * 320 + s.u]);
+          if (i == 0) continue;
+          ++edges;
+          offGrid += (run.start - s.vTop) % cfg.step != 0;
+          EXPECT_EQ(seg.runs()[s.firstRun + i - 1].cls, r.truth.classes[(run.start - 1) * 320 + s.u]);
+          bool inOne = false;
+          for (int j = 1; j < t.runCount && !inOne; ++j) inOne = one.runs()[t.firstRun + j].start == run.start;
+          EXPECT_TRUE(inOne) << "edge at row " << run.start << " of column " << s.u;
+        }
+      }
+      EXPECT_GT(edges, 50);
+      EXPECT_GT(offGrid, edges / 4);  // the edges are not just the grid rows
+    }
+  }
+}
+
 TEST(ScanlineSegmenterFast, EmptyBoundaryGivesNoRuns) {
   const Rendered r = scenes()[0];
   FieldBoundary fb;  // NoGreen: boundary and limit at the bottom
@@ -169,10 +215,10 @@ TEST(ScanlineSegmenterFast, EmptyBoundaryGivesNoRuns) {
   EXPECT_EQ(seg.samples(), 0);
 }
 
-// What a vertical step of 2 or 3 loses against step 1, on rendered frames with exact classes: the runs
-// of white (lines) and orange (ball) along the lower scanlines that no sample of the coarser walk hits,
-// split by run length. Printed for docs/vision.md; the assertion is only that runs of one row are the
-// ones that go (a run of length >= step always contains a sample).
+// What a coarser vertical step (with refinement, the default) or wider spacing loses against step 1, on rendered frames
+// with exact classes: the runs of white (lines) and orange (ball) along the lower scanlines that no sample of the
+// coarser walk hits, split by run length. Printed for docs/vision.md; the assertion is only that runs of one row are
+// the ones that go (a run of length >= step always contains a sample).
 TEST(ScanlineSegmenterFast, WhatACoarserStepLoses) {
   std::vector<Rendered> rs;
   for (int i = 0; i < 6; ++i) {
@@ -182,18 +228,23 @@ TEST(ScanlineSegmenterFast, WhatACoarserStepLoses) {
     rs.push_back(renderFrame(s, naoCamera(0.1 * i - 0.2, 0.12 + 0.03 * i)));
   }
   struct Coarse {
-    int step, fineRows;
+    int spacing, step, fineRows;
   };
-  for (const Coarse co : {Coarse{2, 0}, Coarse{3, 0}, Coarse{2, 16}, Coarse{2, 32}, Coarse{3, 32}}) {
+  for (const Coarse co :
+       {Coarse{4, 2, 0}, Coarse{4, 3, 0}, Coarse{4, 4, 0}, Coarse{4, 2, 16}, Coarse{4, 2, 32}, Coarse{4, 3, 32},
+        Coarse{4, 4, 16}, Coarse{4, 4, 32}, Coarse{4, 6, 0}, Coarse{8, 4, 0}, Coarse{8, 4, 32}}) {
     const int step = co.step;
     long lost[2][3] = {}, total[2][3] = {};  // [white, orange][length 1, 2, >= 3]
+    long samplesCoarse = 0, samplesFine = 0;
     for (const Rendered& r : rs) {
       const ClassMapClassifier exact{r.truth.classes.data(), r.truth.width};
       const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact);
-      ScanlineSegmenter fine(320, 240, ScanlineConfig{4, 16, 1}),
-          coarse(320, 240, ScanlineConfig{4, 16, step, co.fineRows});
+      ScanlineSegmenter fine(320, 240, ScanlineConfig{co.spacing, 16, 1}),
+          coarse(320, 240, ScanlineConfig{co.spacing, 16, step, co.fineRows});
       fine.segment(r.image.view(), fb, exact);
       coarse.segment(r.image.view(), fb, exact);
+      samplesCoarse += coarse.samples();
+      samplesFine += fine.samples();
       for (std::size_t k = 0; k < fine.scanlines().size(); ++k) {
         const Scanline& a = fine.scanlines()[k];
         const Scanline& b = coarse.scanlines()[k];
@@ -217,10 +268,11 @@ TEST(ScanlineSegmenterFast, WhatACoarserStepLoses) {
       }
     }
     std::printf(
-        "step %d, fine rows %d: white runs lost (length 1 / 2 / >=3): %ld/%ld %ld/%ld %ld/%ld; orange %ld/%ld %ld/%ld "
-        "%ld/%ld\n",
-        step, co.fineRows, lost[0][0], total[0][0], lost[0][1], total[0][1], lost[0][2], total[0][2], lost[1][0],
-        total[1][0], lost[1][1], total[1][1], lost[1][2], total[1][2]);
+        "spacing %d, step %d, fine rows %d: white runs lost (length 1 / 2 / >=3): %ld/%ld %ld/%ld %ld/%ld; orange "
+        "%ld/%ld %ld/%ld %ld/%ld; samples %.0f %% of step 1\n",
+        co.spacing, step, co.fineRows, lost[0][0], total[0][0], lost[0][1], total[0][1], lost[0][2], total[0][2],
+        lost[1][0], total[1][0], lost[1][1], total[1][1], lost[1][2], total[1][2],
+        100.0 * static_cast<double>(samplesCoarse) / static_cast<double>(samplesFine));
   }
 }
 
