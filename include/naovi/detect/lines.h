@@ -106,6 +106,19 @@ bool classifyIntersection(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1, 
                           const Eigen::Vector2d& b0, const Eigen::Vector2d& b1, bool bCut0, bool bCut1,
                           const LineConfig& cfg, IntersectionPercept::Type& type, Eigen::Vector2d& point);
 
+// The Hough transform on a point set, the same as cv::HoughLinesPointSet (OpenCV 4.6: float trig
+// tables, votes above `threshold`, local maxima over the four neighbours, sorted by votes then cell
+// index): the lines (votes, rho, theta) strongest first, at most lineMax. Only the cells whose count
+// passes the threshold are examined for maxima (OpenCV scans the whole accumulator), so the result is
+// the same at a fraction of the cost. Exposed for the test against OpenCV.
+struct HoughLineResult {
+  int votes;
+  double rho, theta;
+};
+std::vector<HoughLineResult> houghLinesPointSet(const std::vector<float>& xy, int lineMax, int threshold, double minRho,
+                                                double maxRho, double rhoStep, double minTheta, double maxTheta,
+                                                double thetaStep);
+
 // Keeps its buffers between frames (sized at the first frame, then only reused). Not thread-safe.
 class LineDetector {
  public:
@@ -127,6 +140,11 @@ class LineDetector {
   std::vector<double> t_;
   std::vector<float> pts_;   // the Hough transform's input, x y pairs
   std::vector<double> dev_;  // the circle's tangent check
+  // The Hough transform's buffers (houghLines): accumulator, trig tables, cells above the threshold.
+  std::vector<int> acc_;
+  std::vector<float> sin_, cos_;
+  std::vector<int> cells_;
+  std::vector<HoughLineResult> hough_;
 };
 
 // One-shot form (allocates its buffers each call; the pipeline keeps a LineDetector instead).

@@ -7,21 +7,25 @@
 //    their size (plus `joinMargin_px`), overlap, so the markers of one robot join and those of two
 //    robots apart do not.
 // 3. Region: every pixel of the candidate's window (its box grown by `windowFactor`) is classified
-//    with the frame's LUT; the team-colour connected components of at least `minComponentPixels`
-//    (OpenCV connectedComponentsWithStats) form the candidate's marker region.
+//    with the frame's LUT (its row fast path); the team-colour runs of each row are joined into
+//    8-connected components (union-find on the runs), and the components of at least
+//    `minComponentPixels` form the candidate's marker region. Area, centroid and central moments come
+//    from the runs' sums, the perimeter from tracing each kept component's outer border (the border
+//    following of OpenCV's findContours, Suzuki and Abe 1985).
 // 4. Body: from the region, the robot's white body is followed down to the first green (the foot
 //    point, projected on the ground) and up to its top; the bounding box covers body and markers.
 //    A region that reaches the image bottom with no green below is the camera robot's own body
 //    (the 2009 log's red foot) and is dropped, as are candidates whose foot is not on the ground.
 // 5. Features (RobotFeatures) of the marker region, in square units (the pixel aspect is taken out):
-//    area, perimeter (OpenCV contours), centroid, aspect of the bounding box, circularity 4 pi A / P^2,
+//    area, perimeter (outer borders), centroid, aspect of the bounding box, circularity 4 pi A / P^2,
 //    density (area over box area), principal axis (central moments) and its elongation, the area
 //    relative to the body height squared, the number of components, and the region's width and
 //    height relative to the body height.
 // 6. Views: RobotViewClassifier clusters feature vectors with k-means (cv::kmeans, fixed seed), names
 //    each cluster by the majority of its training labels, and classifies by the nearest centre.
 //
-// Robot side: OpenCV core and imgproc only.
+// Hot path: after the first frames (buffers grown to the largest window and run count seen) detect()
+// allocates nothing. Robot side: OpenCV core and imgproc only (the view classifier's k-means).
 #pragma once
 
 #include <array>
@@ -108,12 +112,33 @@ class RobotDetector {
     int u0, v0, u1, v1;
     scan::ClassIndex cls;
   };
+  struct WinRun {
+    int row, start, end;  // window coordinates, end inclusive
+    int parent;           // union-find
+  };
+  struct Comp {
+    int area;
+    int firstRun;  // its first run in scan order (the start of its outer border)
+  };
   bool grow(const FrameContext& ctx, const Box& b, RobotCandidate& out);
+  int find(int i);
   RobotConfig cfg_;
   std::vector<Box> boxes_;
-  std::vector<std::uint8_t> window_;
+  std::vector<std::uint8_t> window_;  // the kept components' mask, with a 1-pixel border of zeros
+  std::vector<std::uint8_t> row_;     // one classified row
+  std::vector<WinRun> runs_;
+  std::vector<Comp> comps_;
+  std::vector<int> compOf_;  // root run -> component index
+  std::vector<double> bnd_;  // the field boundary at the probed columns
   std::vector<RobotCandidate> cands_;
 };
+
+// The length of the outer border of one 8-connected component of a mask (non-zero pixels, rows
+// `stride` bytes apart, the first and last row and column of the buffer zero), followed as OpenCV's
+// findContours does (Suzuki and Abe 1985) from the component's first pixel in scan order (u, v), the
+// steps measured in square units (a vertical step is `pixelAspect` long). A one-pixel component has
+// length 0. The same as cv::arcLength(closed) of its findContours(CHAIN_APPROX_NONE) contour.
+double outerBorderLength(const std::uint8_t* mask, int stride, int u, int v, double pixelAspect);
 
 void detectRobots(const FrameContext& ctx, const RobotConfig& cfg, Percepts& out,
                   const RobotViewClassifier* views = nullptr);

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#endif
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -63,7 +67,99 @@ GroundPoint groundOf(const geometry::CameraModel& cam, double u, double v) {
   return g;
 }
 
+// cvRound of a float (to nearest, ties to even) without a library call: floor by truncation, then the
+// fraction, exact in float arithmetic for |f| < 2^23 (larger values are already integers).
+// With SSE it is the one instruction OpenCV's cvRound uses (cvtss2si in the default rounding mode).
+inline int roundHalfEven(float f) {
+#if defined(__SSE__) || defined(__x86_64__)
+  return _mm_cvtss_si32(_mm_set_ss(f));
+#else
+  if (!(std::abs(f) < 8388608.0f)) return static_cast<int>(std::max(-2.0e9f, std::min(2.0e9f, f)));
+  int i = static_cast<int>(f);
+  if (static_cast<float>(i) > f) --i;  // floor
+  const float frac = f - static_cast<float>(i);
+  if (frac > 0.5f || (frac == 0.5f && (i & 1) != 0)) ++i;
+  return i;
+#endif
+}
+
+// The Hough transform of houghLinesPointSet into the given buffers (no allocation once they are large
+// enough). The arithmetic follows cv::HoughLinesPointSet in OpenCV 4.6 step by step (float trig tables
+// scaled by 1 / rhoStep, cvRound of the float sum, the accumulator with a border of one cell), so that
+// the votes fall in the same cells.
+void houghCore(const float* xy, int n, int lineMax, int threshold, double minRho, double maxRho, double rhoStep,
+               double minTheta, double maxTheta, double thetaStep, std::vector<int>& acc, std::vector<float>& sinT,
+               std::vector<float>& cosT, std::vector<int>& cells, std::vector<HoughLineResult>& out) {
+  out.clear();
+  const float irho = 1 / static_cast<float>(rhoStep);
+  const float irhoMin = static_cast<float>(minRho) * irho;
+  int numAngle = static_cast<int>(std::floor((maxTheta - minTheta) / thetaStep)) + 1;
+  if (numAngle > 1 && std::abs(kPi - (numAngle - 1) * thetaStep) < thetaStep / 2) --numAngle;  // theta = pi is 0
+  const int numRho = static_cast<int>(std::lrint((maxRho - minRho + 1) / rhoStep));            // cvRound
+  if (numAngle <= 0 || numRho <= 0 || lineMax <= 0) return;
+  const int rowLen = numRho + 2;
+  const std::size_t cellCount = static_cast<std::size_t>(numAngle + 2) * static_cast<std::size_t>(rowLen);
+  if (acc.size() < cellCount) acc.resize(cellCount);
+  std::memset(acc.data(), 0, cellCount * sizeof(int));
+  // The trig tables: sinT/cosT hold numAngle entries and, behind them, the three values they were
+  // made from; kept while those stay the same (every frame of one configuration).
+  const float key[3] = {static_cast<float>(minTheta), static_cast<float>(thetaStep), irho};
+  const std::size_t na = static_cast<std::size_t>(numAngle);
+  if (sinT.size() != na + 3 || std::memcmp(sinT.data() + na, key, sizeof key) != 0) {
+    sinT.resize(na + 3);
+    cosT.resize(na);
+    float ang = static_cast<float>(minTheta);
+    for (int a = 0; a < numAngle; ang += static_cast<float>(thetaStep), ++a) {
+      sinT[static_cast<std::size_t>(a)] = static_cast<float>(std::sin(static_cast<double>(ang)) * irho);
+      cosT[static_cast<std::size_t>(a)] = static_cast<float>(std::cos(static_cast<double>(ang)) * irho);
+    }
+    std::memcpy(sinT.data() + na, key, sizeof key);
+  }
+  cells.clear();
+  int* A = acc.data();
+  for (int i = 0; i < n; ++i) {
+    const float x = xy[2 * i], y = xy[2 * i + 1];
+    for (int a = 0; a < numAngle; ++a) {
+      const float f = x * cosT[static_cast<std::size_t>(a)] + y * sinT[static_cast<std::size_t>(a)] - irhoMin;
+      const int r = roundHalfEven(f);                                          // cvRound
+      if (static_cast<unsigned>(r) > static_cast<unsigned>(numRho)) continue;  // r < 0 or r > numRho
+      const int cell = (a + 1) * rowLen + r + 1;
+      if (++A[cell] == threshold + 1) cells.push_back(cell);  // passes the threshold: a candidate
+    }
+  }
+  // Local maxima (OpenCV scans every cell; only the candidates can pass). OpenCV examines rho bins
+  // 0 .. numRho - 1 only.
+  std::size_t kept = 0;
+  for (int cell : cells) {
+    const int r = cell % rowLen - 1;
+    if (r >= numRho) continue;
+    const int v = A[cell];
+    if (v > A[cell - 1] && v >= A[cell + 1] && v > A[cell - rowLen] && v >= A[cell + rowLen]) cells[kept++] = cell;
+  }
+  cells.resize(kept);
+  std::sort(cells.begin(), cells.end(), [A](int p, int q) { return A[p] > A[q] || (A[p] == A[q] && p < q); });
+  const int m = std::min(lineMax, static_cast<int>(cells.size()));
+  for (int i = 0; i < m; ++i) {
+    const int cell = cells[static_cast<std::size_t>(i)];
+    const int a = cell / rowLen - 1, r = cell % rowLen - 1;
+    const float rho = static_cast<float>(minRho) + static_cast<float>(r) * static_cast<float>(rhoStep);
+    const float theta = static_cast<float>(minTheta) + static_cast<float>(a) * static_cast<float>(thetaStep);
+    out.push_back({A[cell], static_cast<double>(rho), static_cast<double>(theta)});
+  }
+}
+
 }  // namespace
+
+std::vector<HoughLineResult> houghLinesPointSet(const std::vector<float>& xy, int lineMax, int threshold, double minRho,
+                                                double maxRho, double rhoStep, double minTheta, double maxTheta,
+                                                double thetaStep) {
+  std::vector<int> acc, cells;
+  std::vector<float> sinT, cosT;
+  std::vector<HoughLineResult> out;
+  houghCore(xy.data(), static_cast<int>(xy.size() / 2), lineMax, threshold, minRho, maxRho, rhoStep, minTheta, maxTheta,
+            thetaStep, acc, sinT, cosT, cells, out);
+  return out;
+}
 
 bool intersectLines(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1, const Eigen::Vector2d& b0,
                     const Eigen::Vector2d& b1, Eigen::Vector2d& out) {
@@ -376,23 +472,21 @@ void LineDetector::findSegments(const FrameContext& ctx, bool ground) {
     }
   const int free = static_cast<int>(pts_.size() / 2);
   if (free < cfg_.minPoints) return;
-  const cv::Mat pts(free, 1, CV_32FC2, pts_.data());
   const int w = ctx.image->width, h = ctx.image->height;
   // The accumulator spans only the points' own range of rho (its size dominates the transform's cost).
   double rhoMax = 0;
   for (std::size_t i = 0; i < pts_.size(); i += 2)
     rhoMax = std::max(rhoMax, static_cast<double>(std::abs(pts_[i]) + std::abs(pts_[i + 1])));
   rhoMax = ground ? rhoMax + cfg_.rhoStep_m : rhoMax + cfg_.rhoStep_px;
-  cv::Mat lines;
-  cv::HoughLinesPointSet(pts, lines, cfg_.maxHoughLines, cfg_.houghThreshold, -rhoMax, rhoMax,
-                         ground ? cfg_.rhoStep_m : cfg_.rhoStep_px, 0, kPi, cfg_.thetaStep_rad);
+  // cv::HoughLinesPointSet's transform (houghLinesPointSet), in this detector's buffers.
+  houghCore(pts_.data(), free, cfg_.maxHoughLines, cfg_.houghThreshold, -rhoMax, rhoMax,
+            ground ? cfg_.rhoStep_m : cfg_.rhoStep_px, 0, kPi, cfg_.thetaStep_rad, acc_, sin_, cos_, cells_, hough_);
   auto pos = [&](int k) { return ground ? P[k].g : Eigen::Vector2d(P[k].u, P[k].v); };
   auto tolOf = [&](int k) { return ground ? cfg_.inlierTolerance_m + P[k].sigma : cfg_.inlierTolerance_px; };
   const double minLen = ground ? cfg_.minLength_m : cfg_.minLength_px;
   const double maxGap = ground ? cfg_.maxGap_m : cfg_.maxGap_px;
-  for (int li = 0; li < lines.rows; ++li) {
-    const cv::Vec3d L = lines.at<cv::Vec3d>(li, 0);
-    const double rho = L[1], theta = L[2];
+  for (const HoughLineResult& L : hough_) {
+    const double rho = L.rho, theta = L.theta;
     Eigen::Vector2d nrm(std::cos(theta), std::sin(theta));
     Eigen::Vector2d mean = rho * nrm;
     Eigen::Vector2d dir(-nrm.y(), nrm.x());

@@ -124,9 +124,66 @@ RobotDetector::RobotDetector(const RobotConfig& cfg) : cfg_(cfg) {
     throw std::invalid_argument(
         "RobotConfig: maxWindowPixels, maxCandidates, minComponentPixels and greenRun must be positive");
   openCvOnce();
-  window_.resize(static_cast<std::size_t>(cfg.maxWindowPixels));
   boxes_.reserve(256);
+  runs_.reserve(1024);
+  bnd_.reserve(1024);
+  comps_.reserve(256);
   cands_.reserve(static_cast<std::size_t>(cfg.maxCandidates));
+}
+
+namespace {
+// Neighbour offsets in counter-clockwise order as seen on the screen (v grows downwards): right, up-right,
+// up, up-left, left, down-left, down, down-right.
+constexpr int kDu[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDv[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+}  // namespace
+
+double outerBorderLength(const std::uint8_t* mask, int stride, int u, int v, double pa) {
+  const double stepLen[8] = {1, std::hypot(1.0, pa), pa, std::hypot(1.0, pa),
+                             1, std::hypot(1.0, pa), pa, std::hypot(1.0, pa)};
+  auto at = [&](int uu, int vv) { return mask[static_cast<std::ptrdiff_t>(vv) * stride + uu] != 0; };
+  // Suzuki and Abe, outer border from (u, v) whose left neighbour is 0: (3.1) clockwise from the left
+  // neighbour, the first non-zero neighbour is the border's last pixel (i1).
+  int d1 = -1;
+  for (int k = 0; k < 8; ++k) {
+    const int d = (4 - k + 8) % 8;
+    if (at(u + kDu[d], v + kDv[d])) {
+      d1 = d;
+      break;
+    }
+  }
+  if (d1 < 0) return 0;  // a single pixel
+  const int u1 = u + kDu[d1], v1 = v + kDv[d1];
+  // (3.3-3.5) counter-clockwise from the neighbour after the previous pixel, until back at the start
+  // coming from i1.
+  int cu = u, cv = v, from = d1;  // direction from the current pixel to the previous one
+  double len = 0;
+  for (;;) {
+    int d = -1;
+    for (int k = 1; k <= 8; ++k) {
+      const int dd = (from + k) % 8;
+      if (at(cu + kDu[dd], cv + kDv[dd])) {
+        d = dd;
+        break;
+      }
+    }
+    const int nu = cu + kDu[d], nv = cv + kDv[d];
+    len += stepLen[d];
+    if (nu == u && nv == v && cu == u1 && cv == v1) break;
+    cu = nu;
+    cv = nv;
+    from = (d + 4) % 8;
+  }
+  return len;
+}
+
+int RobotDetector::find(int i) {
+  while (runs_[static_cast<std::size_t>(i)].parent != i) {
+    int& p = runs_[static_cast<std::size_t>(i)].parent;
+    p = runs_[static_cast<std::size_t>(p)].parent;  // path halving
+    i = p;
+  }
+  return i;
 }
 
 bool RobotDetector::grow(const FrameContext& ctx, const Box& b, RobotCandidate& out) {
@@ -149,60 +206,96 @@ bool RobotDetector::grow(const FrameContext& ctx, const Box& b, RobotCandidate& 
     v1 = std::min(v1, cv + (v1 - cv) * 7 / 8);
   }
   const int ww = u1 - u0 + 1, wh = v1 - v0 + 1;
-  cv::Mat mask(wh, ww, CV_8U, window_.data());
+  // Team-colour runs of each window row (the row classified through the LUT's row fast path, from the
+  // macropixel that holds u0), 8-connected to the runs of the row above.
+  const int ua = u0 & ~1, classified = std::min(W - ua, (u1 - ua + 2) & ~1);
+  if (row_.size() < static_cast<std::size_t>(classified)) row_.resize(static_cast<std::size_t>(classified));
+  runs_.clear();
+  int prevFirst = 0, prevEnd = 0;
   for (int v = 0; v < wh; ++v) {
-    std::uint8_t* m = mask.ptr<std::uint8_t>(v);
-    for (int u = 0; u < ww; ++u) m[u] = clsAt(u0 + u, v0 + v) == b.cls ? 255 : 0;
+    lut.classifyRow(img.row(v0 + v) + 2 * ua, classified, img.format, row_.data());
+    const std::uint8_t* c = row_.data() + (u0 - ua);
+    const int first = static_cast<int>(runs_.size());
+    int q = prevFirst;  // runs of the previous row are in start order
+    for (int u = 0; u < ww;) {
+      if (c[u] != b.cls) {
+        ++u;
+        continue;
+      }
+      const int start = u;
+      while (u < ww && c[u] == b.cls) ++u;
+      const int idx = static_cast<int>(runs_.size());
+      runs_.push_back({v, start, u - 1, idx});
+      // 8-connected: the previous row's runs with start <= end + 1 and end >= start - 1.
+      while (q < prevEnd && runs_[static_cast<std::size_t>(q)].end < start - 1) ++q;
+      for (int r = q; r < prevEnd && runs_[static_cast<std::size_t>(r)].start <= u; ++r) {
+        const int ra = find(r), rb = find(idx);
+        if (ra != rb) runs_[static_cast<std::size_t>(std::max(ra, rb))].parent = std::min(ra, rb);
+      }
+    }
+    prevFirst = first;
+    prevEnd = static_cast<int>(runs_.size());
   }
-  cv::Mat labels, stats, centroids;
-  const int nl = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  std::vector<std::uint8_t> keep(static_cast<std::size_t>(nl), 0);
+  // Components: area and first run (the smallest run index of a component is its root).
+  const int nr = static_cast<int>(runs_.size());
+  if (compOf_.size() < static_cast<std::size_t>(nr)) compOf_.resize(static_cast<std::size_t>(nr));
+  comps_.clear();
+  for (int i = 0; i < nr; ++i) {
+    const int r = find(i);
+    WinRun& run = runs_[static_cast<std::size_t>(i)];
+    run.parent = r;
+    if (r == i) {
+      compOf_[static_cast<std::size_t>(i)] = static_cast<int>(comps_.size());
+      comps_.push_back({0, i});
+    }
+    comps_[static_cast<std::size_t>(compOf_[static_cast<std::size_t>(r)])].area += run.end - run.start + 1;
+  }
   int comps = 0;
-  for (int l = 1; l < nl; ++l)
-    if (stats.at<int>(l, cv::CC_STAT_AREA) >= cfg_.minComponentPixels) {
-      keep[l] = 1;
-      ++comps;
-    }
-  // Region moments in square units (v scaled by the pixel aspect).
-  double m0 = 0, mu = 0, mv = 0;
+  for (const Comp& c : comps_) comps += c.area >= cfg_.minComponentPixels;
+  // Region moments in square units (v scaled by the pixel aspect), from the kept runs' sums, in
+  // window coordinates (x = u - u0 + 0.5, y = (v - v0 + 0.5) pa) to keep the sums small.
+  double m0 = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
   int ru0 = W, rv0 = H, ru1 = -1, rv1 = -1;
-  for (int v = 0; v < wh; ++v) {
-    const int* lab = labels.ptr<int>(v);
-    std::uint8_t* m = mask.ptr<std::uint8_t>(v);
-    for (int u = 0; u < ww; ++u) {
-      const bool in = lab[u] > 0 && keep[lab[u]];
-      m[u] = in ? 255 : 0;
-      if (!in) continue;
-      m0 += 1;
-      mu += u0 + u + 0.5;
-      mv += (v0 + v + 0.5) * pa;
-      ru0 = std::min(ru0, u0 + u);
-      ru1 = std::max(ru1, u0 + u);
-      rv0 = std::min(rv0, v0 + v);
-      rv1 = std::max(rv1, v0 + v);
-    }
+  for (const WinRun& run : runs_) {
+    if (comps_[static_cast<std::size_t>(compOf_[static_cast<std::size_t>(run.parent)])].area < cfg_.minComponentPixels)
+      continue;
+    const double n = run.end - run.start + 1, a = run.start, e = run.end;
+    const double y = (run.row + 0.5) * pa;
+    const double su = n * (a + e + 1) / 2;  // sum of u + 0.5
+    // sum of (u + 0.5)^2 = sum u^2 + sum u + n / 4
+    const double suu = (e * (e + 1) * (2 * e + 1) - (a - 1) * a * (2 * a - 1)) / 6 + n * (a + e) / 2 + n / 4;
+    m0 += n;
+    sx += su;
+    sy += n * y;
+    sxx += suu;
+    syy += n * y * y;
+    sxy += y * su;
+    ru0 = std::min(ru0, u0 + run.start);
+    ru1 = std::max(ru1, u0 + run.end);
+    rv0 = std::min(rv0, v0 + run.row);
+    rv1 = std::max(rv1, v0 + run.row);
   }
   if (m0 < cfg_.minRegionPixels) return false;
-  const double cu = mu / m0, cvs = mv / m0;  // cvs in square units
-  double m20 = 0, m02 = 0, m11 = 0;
-  for (int v = 0; v < wh; ++v) {
-    const std::uint8_t* m = mask.ptr<std::uint8_t>(v);
-    for (int u = 0; u < ww; ++u) {
-      if (!m[u]) continue;
-      const double du = u0 + u + 0.5 - cu, dv = (v0 + v + 0.5) * pa - cvs;
-      m20 += du * du;
-      m02 += dv * dv;
-      m11 += du * dv;
-    }
+  const double mx = sx / m0, my = sy / m0;
+  const double cu = u0 + mx, cvs = v0 * pa + my;  // cvs in square units
+  const double m20 = sxx - m0 * mx * mx, m02 = syy - m0 * my * my, m11 = sxy - m0 * mx * my;
+  // The perimeter: the outer border of every kept component, on a mask of the kept runs with a border
+  // of zeros.
+  const int stride = ww + 2;
+  const std::size_t maskSize = static_cast<std::size_t>(stride) * static_cast<std::size_t>(wh + 2);
+  if (window_.size() < maskSize) window_.resize(maskSize);
+  std::fill(window_.begin(), window_.begin() + static_cast<std::ptrdiff_t>(maskSize), std::uint8_t{0});
+  for (const WinRun& run : runs_) {
+    if (comps_[static_cast<std::size_t>(compOf_[static_cast<std::size_t>(run.parent)])].area < cfg_.minComponentPixels)
+      continue;
+    std::uint8_t* m = window_.data() + static_cast<std::ptrdiff_t>(run.row + 1) * stride + run.start + 1;
+    std::fill(m, m + (run.end - run.start + 1), std::uint8_t{1});
   }
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   double perimeter = 0;
-  for (const auto& c : contours) {
-    std::vector<cv::Point2f> sq(c.size());
-    for (std::size_t i = 0; i < c.size(); ++i)
-      sq[i] = cv::Point2f(static_cast<float>(c[i].x), static_cast<float>(c[i].y * pa));
-    perimeter += cv::arcLength(sq, true);
+  for (const Comp& c : comps_) {
+    if (c.area < cfg_.minComponentPixels) continue;
+    const WinRun& first = runs_[static_cast<std::size_t>(c.firstRun)];
+    perimeter += outerBorderLength(window_.data(), stride, first.start + 1, first.row + 1, pa);
   }
   RobotFeatures& f = out.features;
   f.area = m0 * pa;
@@ -316,7 +409,7 @@ void RobotDetector::detect(const FrameContext& ctx, Percepts& out, const RobotVi
   }
   // Above the field boundary the scanlines are sparse (the markers stand out there, but a narrow one
   // can fall between two): probe rows there too, every seedRowStep rows and seedColStep columns.
-  if (ctx.boundary && cfg_.seedRowStep > 0) {
+  if (ctx.boundary && cfg_.seedRowStep > 0 && cfg_.seedColStep > 0) {
     const ImageView& img = *ctx.image;
     const color::Classifier& lut = *ctx.lut;
     const int W = img.width;
@@ -325,14 +418,19 @@ void RobotDetector::detect(const FrameContext& ctx, Percepts& out, const RobotVi
       top = std::min(top, ctx.boundary->limitAt(u));
       bottom = std::max(bottom, ctx.boundary->at(u));
     }
+    if (row_.size() < static_cast<std::size_t>(W)) row_.resize(static_cast<std::size_t>(W));
+    // The boundary row at each probed column, once per frame.
+    bnd_.clear();
+    for (int u = 0; u < W; u += cfg_.seedColStep) bnd_.push_back(ctx.boundary->at(u + 0.5));
     for (int v = std::max(0, static_cast<int>(top)); v < static_cast<int>(bottom) && v < img.height;
          v += cfg_.seedRowStep) {
+      lut.classifyRow(img.row(v), W, img.format, row_.data());  // the row fast path
       int start = -1;
       scan::ClassIndex cur = 0;
       for (int u = 0; u <= W; u += cfg_.seedColStep) {
         scan::ClassIndex c = 0;
-        if (u < W && v < ctx.boundary->at(u + 0.5)) {
-          c = lut.classIndex(img.y(u, v), img.cb(u, v), img.cr(u, v));
+        if (u < W && v < bnd_[static_cast<std::size_t>(u / cfg_.seedColStep)]) {
+          c = row_[static_cast<std::size_t>(u)];
           if (c != ctx.ids.red && c != ctx.ids.robotblue) c = 0;
         }
         if (c != cur) {

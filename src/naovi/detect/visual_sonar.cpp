@@ -47,19 +47,21 @@ VisualSonarConfig withLutClasses(VisualSonarConfig c, const color::Classifier& l
 
 VisualSonar::VisualSonar(VisualSonarConfig c, const color::Classifier& lut) : VisualSonar(withLutClasses(c, lut)) {}
 
-void VisualSonar::scan(const ImageView& img, const color::Classifier& lut, const geometry::CameraModel& cam,
-                       VisualSonarScan& out) const {
+void VisualSonar::checkImage(const ImageView& img, const geometry::CameraModel& cam) const {
   const geometry::Intrinsics& k = cam.intrinsics();
   if (!img.valid() || img.width != k.width || img.height != k.height)
     throw std::invalid_argument("VisualSonar::scan: image is " + std::to_string(img.width) + "x" +
                                 std::to_string(img.height) + " but the camera model is " + std::to_string(k.width) +
                                 "x" + std::to_string(k.height));
-  out.timestamp_us = img.timestamp_us;
-  out.rays.resize(static_cast<std::size_t>(cfg_.rays));
-  const int W = k.width, H = k.height;
+}
 
-  // The bearings the image covers: ground points of the image border (relative to the camera's heading,
-  // so that a camera looking backwards does not wrap), limited to [-maxBearing, maxBearing].
+namespace {
+
+// The bearings the image covers: ground points of the image border (relative to the camera's heading,
+// so that a camera looking backwards does not wrap), limited to [-maxBearing, maxBearing]. False when
+// no ground between near and far distance is in the image (b0, b1 are then the configured limits).
+bool bearingRange(const geometry::CameraModel& cam, const VisualSonarConfig& cfg, double& b0, double& b1) {
+  const int W = cam.intrinsics().width, H = cam.intrinsics().height;
   const Eigen::Matrix3d& R = cam.cameraToRobot().linear();
   const double heading = std::atan2(R(1, 0), R(0, 0));
   double lo = 1e9, hi = -1e9;
@@ -67,7 +69,7 @@ void VisualSonar::scan(const ImageView& img, const color::Classifier& lut, const
     const auto g = cam.imageToGround(u, v);
     if (!g) return;
     const double d = g->norm();
-    if (d < cfg_.nearDistance || d > cfg_.farDistance) return;
+    if (d < cfg.nearDistance || d > cfg.farDistance) return;
     const double b = wrap(std::atan2(g->y(), g->x()) - heading);
     lo = std::min(lo, b);
     hi = std::max(hi, b);
@@ -81,12 +83,230 @@ void VisualSonar::scan(const ImageView& img, const color::Classifier& lut, const
   }
   for (int v = 0; v <= H; v += step) consider(W / 2.0, v);
   const bool anyGround = lo <= hi;
-  double b0 = -cfg_.maxBearing_rad, b1 = cfg_.maxBearing_rad;
+  b0 = -cfg.maxBearing_rad;
+  b1 = cfg.maxBearing_rad;
   if (anyGround) {
     b0 = std::max(b0, wrap(heading + lo));
     b1 = std::min(b1, wrap(heading + hi));
     if (b0 > b1) std::swap(b0, b1);
   }
+  return anyGround;
+}
+
+std::array<double, 29> cameraKey(const ImageView& img, const geometry::CameraModel& cam) {
+  const geometry::Intrinsics& k = cam.intrinsics();
+  std::array<double, 29> key{};
+  key[27] = img.stride;
+  key[28] = static_cast<double>(img.format);
+  key[0] = k.width;
+  key[1] = k.height;
+  key[2] = k.fx;
+  key[3] = k.fy;
+  key[4] = k.cx;
+  key[5] = k.cy;
+  key[6] = k.distortion.k1;
+  key[7] = k.distortion.k2;
+  key[8] = k.distortion.k3;
+  key[9] = k.distortion.p1;
+  key[10] = k.distortion.p2;
+  const Eigen::Matrix4d& m = cam.cameraToRobot().matrix();
+  for (int i = 0; i < 16; ++i) key[11 + i] = m(i % 4, i / 4);
+  return key;
+}
+
+}  // namespace
+
+namespace {
+// The ground point of a ray pixel, computed once per camera model (the pixel's state says whether).
+template <class Px>
+bool groundOf(Px& p, const geometry::CameraModel& cam) {
+  if (p.state == 0) {
+    const auto g = cam.imageToGround(p.u + 0.5, p.v + 0.5);
+    p.state = g ? 1 : 2;
+    if (g) {
+      p.ground = *g;
+      p.dist = g->norm();
+    }
+  }
+  return p.state == 1;
+}
+}  // namespace
+
+void VisualSonar::buildRays(const ImageView& img, const geometry::CameraModel& cam) const {
+  ++rebuilds_;
+  const int oy = img.format == PixelFormat::YUYV ? 0 : 1, ou = img.format == PixelFormat::YUYV ? 1 : 0;
+  const int W = cam.intrinsics().width, H = cam.intrinsics().height;
+  paths_.resize(static_cast<std::size_t>(cfg_.rays));
+  pixels_.clear();
+  double b0 = 0, b1 = 0;
+  anyGround_ = bearingRange(cam, cfg_, b0, b1);
+  const double q = std::pow(cfg_.farDistance / cfg_.nearDistance, 1.0 / (cfg_.samplesPerRay - 1));
+  for (int i = 0; i < cfg_.rays; ++i) {
+    RayPath& path = paths_[static_cast<std::size_t>(i)];
+    path = RayPath{};
+    path.bearing_rad = b0 + (b1 - b0) * (i + 0.5) / cfg_.rays;  // bin centres
+    path.first = static_cast<int>(pixels_.size());
+    if (!anyGround_) continue;
+    // The same stepping as scanReference: chords between ground samples in a geometric progression,
+    // each pixel once (consecutive repeats dropped).
+    const Eigen::Vector2d dir(std::cos(path.bearing_rad), std::sin(path.bearing_rad));
+    int lastU = -1, lastV = -1;
+    bool havePrev = false;
+    Eigen::Vector2d prev(0, 0);
+    double d = cfg_.nearDistance;
+    for (int s = 0; s < cfg_.samplesPerRay; ++s, d *= q) {
+      const Eigen::Vector2d g = d * dir;
+      const auto p = cam.project(Eigen::Vector3d(g.x(), g.y(), 0));
+      if (!p || !p->allFinite()) {
+        havePrev = false;
+        continue;
+      }
+      if (havePrev) {
+        const Eigen::Vector2d a = prev, b = *p;
+        const double len = std::max(std::abs(b.x() - a.x()), std::abs(b.y() - a.y()));
+        const int n = static_cast<int>(std::ceil(std::min(len, 4.0 * (W + H))));
+        // Only the steps near the part of the chord inside the image (most of a far chord lies outside):
+        // the parameter range where a + (b - a) s is in [0, W) x [0, H), widened by two steps, so that the
+        // in-image test below decides exactly as on every step.
+        double lo = 0, hi = 1;
+        for (int axis = 0; axis < 2; ++axis) {
+          const double a0 = a[axis], dd = b[axis] - a[axis], size = axis == 0 ? W : H;
+          if (dd == 0) {
+            if (!(a0 >= 0 && a0 < size)) hi = -1;
+            continue;
+          }
+          const double s0 = (0 - a0) / dd, s1 = (size - a0) / dd;
+          lo = std::max(lo, std::min(s0, s1));
+          hi = std::min(hi, std::max(s0, s1));
+        }
+        if (!(hi >= lo - 4.0 / std::max(n, 1))) {
+          prev = *p;
+          havePrev = true;
+          continue;
+        }
+        const int tFirst = std::max(1, static_cast<int>(std::floor(lo * n)) - 2);
+        const int tLast = std::min(n, static_cast<int>(std::ceil(hi * n)) + 2);
+        for (int t = tFirst; t <= tLast; ++t) {
+          const Eigen::Vector2d c = a + (b - a) * (static_cast<double>(t) / n);
+          if (!(c.x() >= 0 && c.y() >= 0 && c.x() < W && c.y() < H)) continue;
+          const int u = static_cast<int>(c.x()), v = static_cast<int>(c.y());
+          if (u == lastU && v == lastV) continue;
+          lastU = u;
+          lastV = v;
+          const std::int32_t rowOff = static_cast<std::int32_t>(v) * img.stride;
+          RayPixel px{rowOff + 2 * u + oy,
+                      rowOff + 4 * (u / 2) + ou,
+                      static_cast<std::int16_t>(u),
+                      static_cast<std::int16_t>(v),
+                      0,
+                      0,
+                      Eigen::Vector2d(0, 0)};
+          if (path.count == 0) {
+            groundOf(px, cam);
+            path.seenFrom = px.state == 1 ? px.dist : d;
+          }
+          pixels_.push_back(px);
+          ++path.count;
+        }
+      }
+      prev = *p;
+      havePrev = true;
+    }
+  }
+}
+
+void VisualSonar::scan(const ImageView& img, const color::Classifier& lut, const geometry::CameraModel& cam,
+                       VisualSonarScan& out) const {
+  checkImage(img, cam);
+  const std::array<double, 29> key = cameraKey(img, cam);
+  if (!haveKey_ || key != key_) {
+    buildRays(img, cam);
+    key_ = key;
+    haveKey_ = true;
+  }
+  out.timestamp_us = img.timestamp_us;
+  out.rays.resize(static_cast<std::size_t>(cfg_.rays));
+  // The classification inline for the concrete tables (a virtual call per pixel otherwise).
+  if (const auto* bit = dynamic_cast<const color::BitLut*>(&lut))
+    walkRays(img, *bit, cam, out);
+  else if (const auto* cube = dynamic_cast<const color::CubeLut*>(&lut))
+    walkRays(img, *cube, cam, out);
+  else
+    walkRays(img, lut, cam, out);
+}
+
+template <class Lut>
+void VisualSonar::walkRays(const ImageView& img, const Lut& lut, const geometry::CameraModel& cam,
+                           VisualSonarScan& out) const {
+  const std::uint8_t* data = img.data;
+  for (int i = 0; i < cfg_.rays; ++i) {
+    const RayPath& path = paths_[static_cast<std::size_t>(i)];
+    SonarRay& ray = out.rays[static_cast<std::size_t>(i)];
+    ray = SonarRay{};
+    ray.bearing_rad = path.bearing_rad;
+    if (!anyGround_ || path.count == 0) continue;
+    ray.seen = true;
+    ray.seenFrom = path.seenFrom;
+    RayPixel* px = pixels_.data() + path.first;
+    int run = 0, runAt = 0, whiteAt = 0, last = 0;
+    bool white = false;  // inside a white run
+    double whiteStart = 0;
+    for (int k = 0; k < path.count; ++k) {
+      RayPixel& p = px[k];
+      last = k;
+      const std::uint8_t kind = kind_[lut.classIndex(data[p.yOff], data[p.cOff], data[p.cOff + 2])];
+      if (kind == 1) {
+        run = 0;
+        white = false;
+        continue;
+      }
+      if (kind == 2) {
+        run = 0;
+        if (!white) {
+          white = true;
+          whiteAt = k;
+          whiteStart = groundOf(p, cam) ? p.dist : 0;
+        }
+        // Too long for a line: a white obstacle (a robot) from the run's start.
+        if (groundOf(p, cam) && p.dist - whiteStart > cfg_.maxLineRun) {
+          runAt = whiteAt;
+          run = cfg_.minObstacleRun;
+        } else {
+          continue;
+        }
+      } else if (run == 0) {
+        // An obstacle pixel right after white: the obstacle starts where the white did.
+        runAt = white ? whiteAt : k;
+        ++run;
+      } else {
+        ++run;
+      }
+      if (run >= cfg_.minObstacleRun) {
+        RayPixel& r = px[runAt];
+        if (groundOf(r, cam)) {
+          ray.obstacle = true;
+          ray.obstacleGround = r.ground;
+          ray.obstacleDistance = r.dist;
+          ray.obstaclePixel = Eigen::Vector2d(r.u + 0.5, r.v + 0.5);
+          ray.freeTo = ray.obstacleDistance;
+        }
+        break;
+      }
+    }
+    if (!ray.obstacle) ray.freeTo = groundOf(px[last], cam) ? std::min(px[last].dist, cfg_.farDistance) : ray.seenFrom;
+  }
+}
+
+void VisualSonar::scanReference(const ImageView& img, const color::Classifier& lut, const geometry::CameraModel& cam,
+                                VisualSonarScan& out) const {
+  checkImage(img, cam);
+  const geometry::Intrinsics& k = cam.intrinsics();
+  out.timestamp_us = img.timestamp_us;
+  out.rays.resize(static_cast<std::size_t>(cfg_.rays));
+  const int W = k.width, H = k.height;
+
+  double b0 = 0, b1 = 0;
+  const bool anyGround = bearingRange(cam, cfg_, b0, b1);
   const double q = std::pow(cfg_.farDistance / cfg_.nearDistance, 1.0 / (cfg_.samplesPerRay - 1));
   for (int i = 0; i < cfg_.rays; ++i) {
     SonarRay& ray = out.rays[static_cast<std::size_t>(i)];

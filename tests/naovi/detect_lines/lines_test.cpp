@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "frame_fixture.h"
 
 namespace naovi::detect {
@@ -467,6 +470,53 @@ TEST(Lines, WithoutCameraModelImageOnly) {
   }
   EXPECT_TRUE(out.intersections.empty());
   EXPECT_FALSE(out.centreCircle);
+}
+
+// The detector's own Hough transform against cv::HoughLinesPointSet (which it replaced): the same
+// lines, votes and order on random point sets with lines in them, in metres and in pixels.
+TEST(Lines, HoughEqualsOpenCvPointSet) {
+  cv::setNumThreads(0);  // i386 OpenCV's thread pool uses SSE (SIGILL under the Geode model)
+  std::uint32_t rng = 12345u;
+  auto uni = [&]() {
+    rng = rng * 1664525u + 1013904223u;
+    return static_cast<double>(rng >> 8) / 16777216.0;
+  };
+  int lines = 0;
+  for (int t = 0; t < 60; ++t) {
+    const bool pixels = t % 2 == 1;
+    const double scale = pixels ? 300 : 6;
+    std::vector<float> xy;
+    for (int l = 0; l < 1 + t % 4; ++l) {
+      const double x0 = uni() * scale, y0 = (uni() - 0.5) * scale, a = uni() * kPi;
+      for (int k = 0; k < 8 + t % 20; ++k) {
+        const double s = (uni() - 0.5) * scale * 0.5, e = (uni() - 0.5) * scale * 0.01;
+        xy.push_back(static_cast<float>(x0 + s * std::cos(a) - e * std::sin(a)));
+        xy.push_back(static_cast<float>(y0 + s * std::sin(a) + e * std::cos(a)));
+      }
+    }
+    for (int k = 0; k < t % 30; ++k) {
+      xy.push_back(static_cast<float>(uni() * scale));
+      xy.push_back(static_cast<float>((uni() - 0.5) * scale));
+    }
+    double rhoMax = 0;
+    for (std::size_t i = 0; i < xy.size(); i += 2)
+      rhoMax = std::max(rhoMax, double(std::abs(xy[i]) + std::abs(xy[i + 1])));
+    const double step = pixels ? 2 : 0.05;
+    rhoMax += step;
+    const cv::Mat pts(static_cast<int>(xy.size() / 2), 1, CV_32FC2, xy.data());
+    cv::Mat want;
+    cv::HoughLinesPointSet(pts, want, 32, 5, -rhoMax, rhoMax, step, 0, kPi, 0.05235987755982988);
+    const auto got = houghLinesPointSet(xy, 32, 5, -rhoMax, rhoMax, step, 0, kPi, 0.05235987755982988);
+    ASSERT_EQ(static_cast<int>(got.size()), want.rows) << "set " << t;
+    for (int i = 0; i < want.rows; ++i) {
+      const cv::Vec3d w = want.at<cv::Vec3d>(i, 0);
+      EXPECT_EQ(got[i].votes, static_cast<int>(w[0])) << "set " << t << " line " << i;
+      EXPECT_EQ(got[i].rho, w[1]) << "set " << t << " line " << i;
+      EXPECT_EQ(got[i].theta, w[2]) << "set " << t << " line " << i;
+    }
+    lines += want.rows;
+  }
+  EXPECT_GT(lines, 100);
 }
 
 TEST(Lines, BadInput) {

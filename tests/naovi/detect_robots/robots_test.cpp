@@ -10,6 +10,9 @@
 #include <random>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "../detect_lines/frame_fixture.h"
 #include "naovi/render/robot_views.h"
 
@@ -227,6 +230,60 @@ TEST(Robots, OwnBodyAtTheImageBottomIsNoRobot) {
   RobotDetector det;
   det.detect(cv.ctx, p);
   EXPECT_TRUE(p.robots.empty());
+}
+
+// The perimeter feature: the border following against OpenCV's findContours + arcLength (what the
+// detector used before), on random masks of blobs, lines and single pixels, square and 2:1 pixels.
+TEST(Robots, OuterBorderLengthEqualsOpenCvContours) {
+  cv::setNumThreads(0);  // i386 OpenCV's thread pool uses SSE (SIGILL under the Geode model)
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> coin(0, 99);
+  int compared = 0;
+  for (int m = 0; m < 300; ++m) {
+    const int w = 12 + m % 29, h = 10 + m % 17;
+    cv::Mat mask = cv::Mat::zeros(h, w, CV_8U);
+    const int kind = m % 3;
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const int p = coin(rng);
+        mask.at<std::uint8_t>(v, u) = kind == 0 ? (p < 8) : kind == 1 ? (p < 45) : 0;
+      }
+    if (kind == 2) {
+      for (int k = 0; k < 3; ++k)
+        cv::ellipse(mask, cv::Point(coin(rng) % w, coin(rng) % h), cv::Size(1 + coin(rng) % 8, 1 + coin(rng) % 6),
+                    coin(rng) * 3.6, 0, 360, cv::Scalar(1), -1);
+      cv::line(mask, cv::Point(coin(rng) % w, coin(rng) % h), cv::Point(coin(rng) % w, coin(rng) % h), cv::Scalar(1));
+    }
+    for (double pa : {1.0, 2.0}) {
+      // OpenCV: the external contours, y scaled by the pixel aspect.
+      std::vector<std::vector<cv::Point>> contours;
+      cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+      double want = 0;
+      for (const auto& c : contours) {
+        std::vector<cv::Point2f> sq;
+        for (const auto& q : c) sq.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y * pa));
+        want += cv::arcLength(sq, true);
+      }
+      // Ours: every component from its first pixel in scan order, on a copy with a border of zeros.
+      cv::Mat labels;
+      const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
+      if (n - 1 != static_cast<int>(contours.size())) continue;  // a component inside another's hole
+      cv::Mat padded;
+      cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+      std::vector<bool> seen(static_cast<std::size_t>(n), false);
+      double got = 0;
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          const int l = labels.at<int>(v, u);
+          if (l == 0 || seen[static_cast<std::size_t>(l)]) continue;
+          seen[static_cast<std::size_t>(l)] = true;
+          got += outerBorderLength(padded.ptr<std::uint8_t>(0), static_cast<int>(padded.step), u + 1, v + 1, pa);
+        }
+      ASSERT_NEAR(got, want, 1e-3 * std::max(1.0, want)) << "mask " << m << " pixel aspect " << pa;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 300);
 }
 
 TEST(Robots, EmptyAndBadInput) {

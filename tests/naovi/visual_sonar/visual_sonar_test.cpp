@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "naomo/kinematics/camera_matrix.h"
 #include "naomo/model/robot_model.h"
@@ -227,6 +228,45 @@ TEST(ObstacleMemory, FreeRaysClearStalePoints) {
   sonar.scan(f.image.view(), lut, cam, scan);
   mem.update(scan, hw);
   EXPECT_TRUE(mem.points().empty());
+}
+
+// scan() keeps the rays' pixels while the camera model stays the same: its result must equal the
+// plain scanReference() (which projects every frame) field by field, for still and changing cameras.
+TEST(VisualSonar, CachedRaysEqualTheReference) {
+  const color::BitLut lut = renderLut();
+  const VisualSonar sonar(VisualSonarConfig{}, lut);
+  const render::Scene scene = fieldWithRobots();
+  const geometry::CameraModel cams[] = {
+      oneLegCamera(0.0, 0.4, false), oneLegCamera(0.4, 0.2, false), oneLegCamera(-0.3, 0.1, true),
+      geometry::CameraModel(geometry::Intrinsics::naoV3(320, 240),
+                            geometry::cameraPose(Eigen::Vector3d(0, 0, 0.5), 0, -0.8))};
+  std::vector<Frame> frames;
+  for (const auto& c : cams) frames.push_back(render(scene, c));
+  auto same = [](const VisualSonarScan& a, const VisualSonarScan& b) {
+    ASSERT_EQ(a.rays.size(), b.rays.size());
+    for (std::size_t i = 0; i < a.rays.size(); ++i) {
+      const SonarRay &x = a.rays[i], &y = b.rays[i];
+      EXPECT_EQ(x.bearing_rad, y.bearing_rad) << i;
+      EXPECT_EQ(x.seen, y.seen) << i;
+      EXPECT_EQ(x.seenFrom, y.seenFrom) << i;
+      EXPECT_EQ(x.freeTo, y.freeTo) << i;
+      EXPECT_EQ(x.obstacle, y.obstacle) << i;
+      EXPECT_EQ(x.obstacleDistance, y.obstacleDistance) << i;
+      EXPECT_EQ(x.obstacleGround, y.obstacleGround) << i;
+      EXPECT_EQ(x.obstaclePixel, y.obstaclePixel) << i;
+    }
+  };
+  VisualSonarScan fast, ref;
+  int obstacles = 0;
+  // Each camera twice in a row (the second from the cache), then the first again (a change back).
+  for (int k : {0, 0, 1, 1, 2, 2, 3, 3, 0}) {
+    sonar.scan(frames[k].image.view(), lut, cams[k], fast);
+    sonar.scanReference(frames[k].image.view(), lut, cams[k], ref);
+    same(fast, ref);
+    for (const auto& r : fast.rays) obstacles += r.obstacle;
+  }
+  EXPECT_EQ(sonar.rayRebuilds(), 5);
+  EXPECT_GT(obstacles, 8);  // the comparison covered rays with obstacles
 }
 
 TEST(VisualSonar, BadInput) {
