@@ -1,26 +1,50 @@
 // The any-colour ball (the 2009 "Any Ball" challenge), also the modern black-and-white ball.
 //
 // On a working copy of the frame (downsampled so that it is at most `maxWidth` wide and its pixels
-// square: the 2009 frames' 640 x 240 become 320 x 240):
-//   1. the field colour: the LUT's green class when the context has one, else the dominant chroma of
-//      the lower two thirds of the image (a 64 x 64 histogram of U, V over pixels that are neither
-//      dark nor saturated; its peak among the greenish bins, U and V below 120, holding at least 10 %
-//      of the pixels) and every pixel whose
-//      chroma lies within `greenChromaRadius` of it;
+// square: the 2009 frames' 640 x 240 become 320 x 240, the modern 640 x 480 stay, 1280 x 960 become
+// 640 x 480):
+//   1. the field colour, calibrated on the frame itself: the LUT's green class when the context has one,
+//      else the dominant chroma of the lower two thirds of the image (a 64 x 64 histogram of U, V over
+//      pixels that are neither dark nor saturated; its 3 x 3-smoothed peak among the bins less red than
+//      grey, V below 128, and not strongly blue, U below 160, holding at least 10 % of the pixels),
+//      refined over the pixels within greenChromaRadius of that peak to their mean chroma and RMS
+//      spread and their median luma and robust spread (1.4826 MAD): field colour is chroma within
+//      max(greenChromaRadius, greenSigmas chroma spreads) of the mean and luma within greenSigmas luma
+//      spreads of the median; a refined mean V of 127 or more is "no field colour";
 //   2. the field: below a per-column field boundary (the first `minGreenRun` green pixels from the
 //      top, then the upper envelope over `boundarySmooth` columns so that objects standing on the
 //      field do not push it down);
-//   3. "not field colour on the field", opened (erode, then dilate; OpenCV imgproc morphology with an
-//      elliptic kernel of radius `openRadius`) to drop the lines and noise and keep compact regions,
-//      and then closed (radius `closeRadius`) to rejoin a ball that its pattern or a line split;
-//   4. the regions (connected components) classified by area, aspect, circularity (4 pi A / P^2 from
-//      the OpenCV contour), density (area over bounding-box area) and the share of field colour around
-//      them; with `darkPatches` also by the share of dark and bright pixels inside (the black-and-white
-//      ball's pattern). A region touching the image border may be a cut ball: its aspect is not
-//      checked, the other limits apply.
-// The best-scoring region is the ball: its centre and radius (from the area; from the bounding box
-// width when cut), in the input frame's luma grid. Empty results, never exceptions: no field colour
-// (no greenish chroma peak), a frame without any region that passes.
+//   3. "not field colour on the field", opened with a small disc (radius `openRadius`, OpenCV imgproc
+//      morphology) to drop single-pixel noise; enclosed field-coloured holes of at most a quarter of
+//      the largest ball's area are filled (the modern ball's black patches and its shaded side);
+//   4. ball candidates at every scale: the local maxima of the distance transform of that mask (the
+//      centre and radius r of the largest disc of non-field colour there; a field line at the ball's
+//      distance is half the ball's diameter wide, so a line gives a disc of half the ball's radius);
+//      kept when field colour surrounds the disc (share of field colour on two rings at 1.3 r and
+//      1.7 r at least `minDiscFieldAround`: a line leaves about half of such a ring, a ball lying on a line
+//      three quarters);
+//   5. each remaining candidate (at most `maxRegions`, largest first), in a window of 3 r around it, is opened again
+//   (erode, then dilate)
+//      with an elliptic kernel of radius `scaleOpen` * r, which removes the lines and the thin parts
+//      that touch the ball and keeps the ball (a large window is first reduced by an integer factor so
+//      that the kernel radius stays at most 4); the region (connected component) under the centre is
+//      classified by area, aspect, circularity (4 pi A / P^2 from the OpenCV contour) and density
+//      (area over bounding-box area), the field colour on the rings around it (`minFieldAround`) and
+//      its size (below); with `darkPatches` also by the modern ball's pattern: the share
+//      of dark pixels (luma below `darkLevel` times the region's bright level, its 90th percentile)
+//      and of bright ones (above `brightLevel` times it), and the bright level above the field's mean
+//      luma; without it (the white ball) the region before the opening must be compact too (a painted
+//      mark with lines attached is round only after it). A region touching the image border may be a
+//      cut ball: its aspect is not checked.
+// Size for the row: with a camera in the context, the radius must lie within a factor `sizeTolerance`
+// of the radius a 0.10 m ball has at that image point (pinhole model); without one (the labelled modern
+// images have no camera pose), the field boundary bounds the horizon from below (the horizon lies above
+// the far field edge), and a ball whose centre lies d rows below the boundary has a radius of at least
+// about R / (H - R) * d rows for a camera at height H (R ball radius): radius >= `minRadiusPerRow` * d.
+// The best-scoring region is the ball: its centre and radius (from the area; from the bounding box's
+// longer side when cut), in the input frame's luma grid; balls() lists all accepted regions.
+// Empty results, never exceptions: no field colour (no greenish chroma peak), a frame without any region
+// that passes.
 #pragma once
 
 #include <vector>
@@ -32,28 +56,38 @@
 namespace naovi::detect {
 
 struct AnyBallConfig {
-  int maxWidth = 320;             // working width (pixels)
-  double greenChromaRadius = 16;  // U, V code values (histogram mode only)
-  int minGreenRun = 4;            // pixels (working grid)
-  int boundarySmooth = 9;         // columns of the upper envelope (odd)
-  int openRadius = 2;             // pixels (working grid); lines thinner than 2 r + 1 go
-  int closeRadius = 2;            // pixels (working grid)
-  double minArea = 12;            // pixels (working grid)
-  double maxAreaFraction = 0.06;  // of the working image
-  double maxAspect = 1.6;         // bounding box, longer over shorter side
-  double minCircularity = 0.55;   // 4 pi A / P^2
-  double minDensity = 0.55;       // area over bounding-box area
-  double minFieldAround = 0.45;   // field-colour share of the ring around the region's box
-  bool darkPatches = false;       // the black-and-white ball: require its dark pattern
-  double darkLevel = 0.85;        // dark: Y below this times the field's mean Y; bright: above 1.3 times
-  double minDarkShare = 0.03, maxDarkShare = 0.6, minBrightShare = 0.15;
-  int maxRegions = 64;         // the largest regions examined
-  double ballRadius_m = 0.05;  // for the ground position (modern ball: 10 cm diameter)
+  int maxWidth = 640;                // working width (pixels)
+  double greenChromaRadius = 12;     // U, V code values: the smallest field-colour radius (histogram mode)
+  double greenSigmas = 3;            // field colour: within this many RMS chroma spreads of its mean
+  int minGreenRun = 4;               // pixels (working grid)
+  int boundarySmooth = 9;            // columns of the upper envelope (odd)
+  int openRadius = 1;                // pixels (working grid): noise opening
+  double minRadius = 2;              // pixels (working grid): smallest ball disc
+  double scaleOpen = 0.6;            // per-candidate opening radius over the candidate's radius
+  double minArea = 12;               // pixels (working grid)
+  double maxAreaFraction = 0.06;     // of the working image
+  double maxAspect = 1.6;            // bounding box, longer over shorter side
+  double minCircularity = 0.55;      // 4 pi A / P^2
+  double minDensity = 0.55;          // area over bounding-box area
+  double minDiscFieldAround = 0.45;  // field-colour share of the rings around a disc (pre-filter)
+  double minFieldAround = 0.6;       // the same around the region
+  bool darkPatches = false;          // the black-and-white ball: require its dark pattern
+  double darkLevel = 0.5;            // dark: luma below this times the region's bright level
+  double brightLevel = 0.75;         // bright: luma above this times it
+  double minDarkShare = 0.04, maxDarkShare = 0.6, minBrightShare = 0.2;
+  // Without a camera: minimum radius per row below the field boundary. R / (H - R) = 0.05 / 0.45 for a
+  // V6 top camera at about 0.5 m, halved for the slack between boundary and horizon, pitch and blur.
+  double minRadiusPerRow = 0.055;
+  double sizeTolerance = 2;    // with a camera: radius within [expected / t, expected * t]
+  int maxCandidates = 400;     // distance-transform maxima examined (largest first)
+  int maxRegions = 24;         // candidates classified by their region (largest first)
+  double ballRadius_m = 0.05;  // for the ground position and the expected size (modern ball: 10 cm)
 };
 
 struct AnyBallCandidate {
   double u = 0, v = 0, radius = 0;     // input frame's luma grid, radius in u pixels
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // bounding box in the working grid (inclusive)
+  double discRadius = 0;               // distance-transform radius (working grid)
   double area = 0, aspect = 0, circularity = 0, density = 0, fieldAround = 0, dark = 0, bright = 0;
   bool cut = false;
   double score = 0;
@@ -67,10 +101,13 @@ class AnyBallDetector {
   AnyBallDetector(const AnyBallDetector&) = delete;
   AnyBallDetector& operator=(const AnyBallDetector&) = delete;
   // Detects the ball in img; ctx (optional) gives the LUT's green class and the camera model for the
-  // ground position. Sets percepts.ball (source AnyColour) when found, else leaves it untouched.
-  // Throws std::invalid_argument for an invalid view.
+  // ground position and the expected size. Sets percepts.ball (source AnyColour) to the best region
+  // when found, else leaves it untouched. Throws std::invalid_argument for an invalid view.
   bool detect(const ImageView& img, const FrameContext* ctx, Percepts& percepts);
+  // Every candidate of the last frame (accepted ones have rejected == nullptr).
   const std::vector<AnyBallCandidate>& candidates() const { return candidates_; }
+  // All accepted balls of the last frame, best first, none overlapping another.
+  const std::vector<BallPercept>& balls() const { return balls_; }
   // Why the last frame gave no candidates at all ("no field colour", ...), or null.
   const char* status() const { return status_; }
 
@@ -79,6 +116,7 @@ class AnyBallDetector {
   AnyBallConfig cfg_;
   Work* work_;
   std::vector<AnyBallCandidate> candidates_;
+  std::vector<BallPercept> balls_;
   const char* status_ = nullptr;
 };
 

@@ -13,29 +13,39 @@ namespace naovi::detect {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-}
+
+struct Peak {
+  float r;
+  int x, y;
+};
+}  // namespace
 
 struct AnyBallDetector::Work {
-  cv::Mat y, u, v;    // working planes (8U)
-  cv::Mat green;      // 255 where field colour
-  cv::Mat field;      // 255 below the boundary
-  cv::Mat cand, tmp;  // candidate mask
-  cv::Mat labels, stats, centroids;
-  cv::Mat openKernel, closeKernel;
+  cv::Mat y, u, v;     // working planes (8U)
+  cv::Mat green;       // 255 where field colour
+  cv::Mat cand;        // 255 where not field colour on the field
+  cv::Mat dist, dmax;  // distance transform and its 3 x 3 maximum
+  cv::Mat roi, tmp, labels, stats, centroids;
+  cv::Mat openKernel;
   std::vector<int> boundary, envelope;
+  std::vector<Peak> peaks;
   std::vector<std::vector<cv::Point>> contours;
+  std::vector<int> hist;
 };
 
 AnyBallDetector::AnyBallDetector(const AnyBallConfig& cfg) : cfg_(cfg), work_(new Work) {
   if (cfg.maxWidth < 16) throw std::invalid_argument("AnyBallConfig: maxWidth must be >= 16");
-  if (cfg.openRadius < 0 || cfg.closeRadius < 0) throw std::invalid_argument("AnyBallConfig: negative radius");
+  if (cfg.openRadius < 0) throw std::invalid_argument("AnyBallConfig: openRadius must not be negative");
+  if (!(cfg.minRadius >= 1)) throw std::invalid_argument("AnyBallConfig: minRadius must be at least 1");
+  if (!(cfg.scaleOpen > 0 && cfg.scaleOpen < 1))
+    throw std::invalid_argument("AnyBallConfig: scaleOpen must be in (0, 1)");
+  if (!(cfg.sizeTolerance >= 1)) throw std::invalid_argument("AnyBallConfig: sizeTolerance must be at least 1");
+  if (cfg.maxCandidates < 1 || cfg.maxRegions < 1)
+    throw std::invalid_argument("AnyBallConfig: maxCandidates and maxRegions must be at least 1");
   cv::setNumThreads(0);  // Debian's i386 OpenCV thread pool uses SSE (SIGILL on the Geode)
   if (cfg.openRadius > 0)
     work_->openKernel =
         cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * cfg.openRadius + 1, 2 * cfg.openRadius + 1));
-  if (cfg.closeRadius > 0)
-    work_->closeKernel =
-        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * cfg.closeRadius + 1, 2 * cfg.closeRadius + 1));
 }
 
 AnyBallDetector::~AnyBallDetector() { delete work_; }
@@ -43,11 +53,12 @@ AnyBallDetector::~AnyBallDetector() { delete work_; }
 bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Percepts& percepts) {
   if (!img.valid()) throw std::invalid_argument("AnyBallDetector: invalid image view");
   candidates_.clear();
+  balls_.clear();
   status_ = nullptr;
   Work& w = *work_;
   const double aspect = img.pixelAspect > 0 ? img.pixelAspect : 1.0;
   // Working grid: su x sv input pixels per working pixel, square in the scene.
-  const int su = std::max(1, (img.width + cfg_.maxWidth - 1) / cfg_.maxWidth);
+  const int su = std::max({1, (img.width + cfg_.maxWidth - 1) / cfg_.maxWidth, static_cast<int>(std::lround(aspect))});
   const int sv = std::max(1, static_cast<int>(std::lround(su / aspect)));
   const int W = img.width / su, H = img.height / sv;
   if (W < 8 || H < 8) {
@@ -81,7 +92,7 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       for (int c = 0; c < W; ++c) pg[c] = ctx->lut->classIndex(py[c], pu[c], pv[c]) == ctx->ids.green ? 255 : 0;
     }
   } else {
-    static thread_local std::vector<int> hist;
+    std::vector<int>& hist = w.hist;
     hist.assign(64 * 64, 0);
     for (int r = H / 3; r < H; ++r) {
       const std::uint8_t* py = w.y.ptr<std::uint8_t>(r);
@@ -90,13 +101,14 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       for (int c = 0; c < W; ++c)
         if (py[c] > 24 && py[c] < 235) ++hist[(pu[c] >> 2) * 64 + (pv[c] >> 2)];
     }
-    // Peak of the histogram smoothed over 3 x 3 bins, among greenish bins only (both chroma values
-    // clearly below the neutral 128); it must hold at least 10 % of the counted pixels.
+    // Peak of the histogram smoothed over 3 x 3 bins, among the bins less red than neutral grey (V
+    // below 128: the carpet is green, however the white balance tints it) and not strongly blue (U
+    // below 160); it must hold at least 10 % of the counted pixels.
     long total = 0;
     for (int h : hist) total += h;
     int best = -1, bu = 0, bv = 0;
-    for (int a = 1; a < 30; ++a)
-      for (int b = 1; b < 30; ++b) {
+    for (int a = 1; a < 40; ++a)
+      for (int b = 1; b < 32; ++b) {
         int s = 0;
         for (int da = -1; da <= 1; ++da)
           for (int db = -1; db <= 1; ++db) s += hist[(a + da) * 64 + b + db];
@@ -106,12 +118,61 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
           bv = b;
         }
       }
-    const double cu = bu * 4 + 2, cv0 = bv * 4 + 2;
     if (best <= 0 || best < total / 10) {
       status_ = "no field colour (no greenish chroma peak)";
       return false;
     }
-    const double r2 = cfg_.greenChromaRadius * cfg_.greenChromaRadius;
+    // Refine to a cluster in Y, U, V (calibrated on this frame, robust to the other colours near the
+    // field's chroma: the field is a low-saturation colour, and walls, robots and the ball's shading lie
+    // near it in chroma): over the pixels of the lower two thirds whose chroma lies within
+    // greenChromaRadius of the peak, the mean chroma and its RMS spread, and the median luma and its
+    // spread (1.4826 times the median absolute deviation). Field colour: chroma within
+    // max(greenChromaRadius, greenSigmas chroma spreads) of the mean, luma within greenSigmas luma
+    // spreads of the median (the white of a ball or a line may have the field's chroma under a tinted
+    // white balance, never its brightness).
+    const double pu0 = bu * 4 + 2, pv0 = bv * 4 + 2, r0 = cfg_.greenChromaRadius;
+    double su0 = 0, sv0 = 0, scc = 0;
+    long n = 0;
+    int yh[256] = {0};
+    for (int r = H / 3; r < H; ++r) {
+      const std::uint8_t* py = w.y.ptr<std::uint8_t>(r);
+      const std::uint8_t* pu = w.u.ptr<std::uint8_t>(r);
+      const std::uint8_t* pv = w.v.ptr<std::uint8_t>(r);
+      for (int c = 0; c < W; ++c) {
+        const double du = pu[c] - pu0, dv = pv[c] - pv0;
+        if (py[c] <= 24 || py[c] >= 235 || du * du + dv * dv > r0 * r0) continue;
+        ++yh[py[c]];
+        su0 += du;
+        sv0 += dv;
+        scc += du * du + dv * dv;
+        ++n;
+      }
+    }
+    auto quantile = [](const int* h, long count, double q) {
+      long acc = 0;
+      for (int i = 0; i < 256; ++i) {
+        acc += h[i];
+        if (acc >= q * count) return i;
+      }
+      return 255;
+    };
+    if (n == 0) {
+      status_ = "no field colour (no greenish chroma peak)";
+      return false;
+    }
+    const double mu = su0 / n, mv = sv0 / n;
+    const double cu = pu0 + mu, cv0 = pv0 + mv;
+    if (cv0 >= 127) {  // the carpet is green: less red than neutral grey, however the white balance tints it
+      status_ = "no field colour (the dominant chroma is not greenish)";
+      return false;
+    }
+    const double sdC = std::sqrt(std::max(0.0, scc / n - mu * mu - mv * mv));
+    const int my = quantile(yh, n, 0.5);
+    int dh[256] = {0};
+    for (int i = 0; i < 256; ++i) dh[std::abs(i - my)] += yh[i];
+    const double sdY = std::max(2.0, 1.4826 * quantile(dh, n, 0.5));
+    const double radius = std::max(cfg_.greenChromaRadius, cfg_.greenSigmas * sdC);
+    const double r2 = radius * radius, ylo = my - cfg_.greenSigmas * sdY, yhi = my + cfg_.greenSigmas * sdY;
     for (int r = 0; r < H; ++r) {
       std::uint8_t* pg = w.green.ptr<std::uint8_t>(r);
       const std::uint8_t* py = w.y.ptr<std::uint8_t>(r);
@@ -119,7 +180,7 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       const std::uint8_t* pv = w.v.ptr<std::uint8_t>(r);
       for (int c = 0; c < W; ++c) {
         const double du = pu[c] - cu, dv = pv[c] - cv0;
-        pg[c] = py[c] > 24 && du * du + dv * dv <= r2 ? 255 : 0;
+        pg[c] = py[c] > 24 && py[c] >= ylo && py[c] <= yhi && du * du + dv * dv <= r2 ? 255 : 0;
       }
     }
   }
@@ -151,7 +212,7 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     }
     w.envelope[c] = m;
   }
-  // 3. Not field colour on the field, opened and closed.
+  // 3. Not field colour on the field, without single-pixel noise.
   w.cand.create(H, W, CV_8U);
   for (int r = 0; r < H; ++r) {
     std::uint8_t* pc = w.cand.ptr<std::uint8_t>(r);
@@ -159,107 +220,270 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     for (int c = 0; c < W; ++c) pc[c] = r >= w.envelope[c] && !pg[c] ? 255 : 0;
   }
   if (!w.openKernel.empty()) cv::morphologyEx(w.cand, w.cand, cv::MORPH_OPEN, w.openKernel);
-  if (!w.closeKernel.empty()) cv::morphologyEx(w.cand, w.cand, cv::MORPH_CLOSE, w.closeKernel);
-  // 4. Regions.
-  const int n = cv::connectedComponentsWithStats(w.cand, w.labels, w.stats, w.centroids, 8, CV_32S);
-  std::vector<int> order;
-  for (int k = 1; k < n; ++k)
-    if (w.stats.at<int>(k, cv::CC_STAT_AREA) >= cfg_.minArea) order.push_back(k);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return w.stats.at<int>(a, cv::CC_STAT_AREA) > w.stats.at<int>(b, cv::CC_STAT_AREA); });
-  if (static_cast<int>(order.size()) > cfg_.maxRegions) order.resize(static_cast<std::size_t>(cfg_.maxRegions));
-  // Mean field brightness: the reference for "dark" and "bright".
+  // Holes: field-coloured regions enclosed by the mask (not touching the image border, at most a
+  // quarter of the largest ball's area: a patch of the ball) join it. The modern ball's black patches, and its shading,
+  // may take the field's colour class; a ball is one region with its patches.
+  cv::bitwise_not(w.cand, w.tmp);
+  {
+    const int nh = cv::connectedComponentsWithStats(w.tmp, w.labels, w.stats, w.centroids, 4, CV_32S);
+    std::vector<std::uint8_t> fill(static_cast<std::size_t>(nh), 0);
+    for (int k = 1; k < nh; ++k) {
+      const int x = w.stats.at<int>(k, cv::CC_STAT_LEFT), y = w.stats.at<int>(k, cv::CC_STAT_TOP);
+      const int bw = w.stats.at<int>(k, cv::CC_STAT_WIDTH), bh = w.stats.at<int>(k, cv::CC_STAT_HEIGHT);
+      fill[k] = x > 0 && y > 0 && x + bw < W && y + bh < H &&
+                w.stats.at<int>(k, cv::CC_STAT_AREA) <= 0.25 * cfg_.maxAreaFraction * W * H;
+    }
+    for (int r = 0; r < H; ++r) {
+      std::uint8_t* pc = w.cand.ptr<std::uint8_t>(r);
+      const int* pl = w.labels.ptr<int>(r);
+      for (int c = 0; c < W; ++c)
+        if (fill[static_cast<std::size_t>(pl[c])]) pc[c] = 255;
+    }
+  }
+  // 4. Discs: local maxima of the distance transform (pixels outside the image count as not field, so
+  // that a ball cut by the border keeps its radius).
+  cv::copyMakeBorder(w.cand, w.tmp, 1, 1, 1, 1, cv::BORDER_REPLICATE);
+  cv::distanceTransform(w.tmp, w.dist, cv::DIST_L2, cv::DIST_MASK_5);
+  w.dist = w.dist(cv::Rect(1, 1, W, H)).clone();
+  cv::dilate(w.dist, w.dmax, cv::Mat());
+  w.peaks.clear();
+  for (int r = 0; r < H; ++r) {
+    const float* pd = w.dist.ptr<float>(r);
+    const float* pm = w.dmax.ptr<float>(r);
+    for (int c = 0; c < W; ++c)
+      if (pd[c] >= cfg_.minRadius && pd[c] >= pm[c]) w.peaks.push_back({pd[c], c, r});
+  }
+  std::stable_sort(w.peaks.begin(), w.peaks.end(), [](const Peak& a, const Peak& b) { return a.r > b.r; });
   const double fieldY = cv::mean(w.y, w.green)[0];
-  int best = -1;
-  for (int k : order) {
+  const geometry::CameraModel* cam = ctx ? ctx->camera : nullptr;
+  auto fieldShare = [&](double cx, double cy, double rho, long& inImage, long& greenN) {
+    const int n = std::max(16, static_cast<int>(2 * kPi * rho / 2));
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * kPi * i / n;
+      const int x = static_cast<int>(std::lround(cx + rho * std::cos(a))),
+                y = static_cast<int>(std::lround(cy + rho * std::sin(a)));
+      if (x < 0 || y < 0 || x >= W || y >= H) continue;
+      ++inImage;
+      greenN += w.green.at<std::uint8_t>(y, x) != 0;
+    }
+  };
+  // The size for the image point (the region's radius, input grid).
+  auto sizeCheck = [&](const AnyBallCandidate& c) -> const char* {
+    if (cam) {
+      const auto g = cam->imageToPlane(c.u, c.v, cfg_.ballRadius_m);
+      if (!g) return "above the horizon";
+      const Eigen::Vector3d p(g->x(), g->y(), cfg_.ballRadius_m);
+      const double d = (p - cam->cameraToRobot().translation()).norm();
+      const double expected = cam->intrinsics().fx * cfg_.ballRadius_m / std::max(d, 1e-3);
+      if (c.radius < expected / cfg_.sizeTolerance || c.radius > expected * cfg_.sizeTolerance)
+        return "wrong size for its distance";
+      return nullptr;
+    }
+    const int col = std::clamp(static_cast<int>(c.u / su), 0, W - 1);
+    const double rows = c.v / sv - w.envelope[static_cast<std::size_t>(col)];
+    if (c.radius / su < cfg_.minRadiusPerRow * rows) return "too small for its row";
+    return nullptr;
+  };
+  std::vector<AnyBallCandidate> kept;
+  std::vector<Peak> discs;  // examined peaks: a peak inside one of them is not examined
+  int examined = 0;
+  for (const Peak& pk : w.peaks) {
+    bool inside = false;
+    for (const Peak& d : discs) {
+      const double dx = pk.x - d.x, dy = pk.y - d.y;
+      if (dx * dx + dy * dy < static_cast<double>(d.r) * d.r) {
+        inside = true;
+        break;
+      }
+    }
+    if (inside) continue;
+    discs.push_back(pk);
+    if (++examined > cfg_.maxCandidates) break;
     AnyBallCandidate c;
-    const int x = w.stats.at<int>(k, cv::CC_STAT_LEFT), y = w.stats.at<int>(k, cv::CC_STAT_TOP);
-    const int bw = w.stats.at<int>(k, cv::CC_STAT_WIDTH), bh = w.stats.at<int>(k, cv::CC_STAT_HEIGHT);
-    c.x0 = x;
-    c.y0 = y;
-    c.x1 = x + bw - 1;
-    c.y1 = y + bh - 1;
-    c.area = w.stats.at<int>(k, cv::CC_STAT_AREA);
-    c.cut = x == 0 || y == 0 || c.x1 == W - 1 || c.y1 == H - 1;
-    c.aspect = static_cast<double>(std::max(bw, bh)) / std::max(1, std::min(bw, bh));
-    c.density = c.area / (static_cast<double>(bw) * bh);
-    // Contour of this region only.
-    const cv::Rect box(x, y, bw, bh);
-    cv::compare(w.labels(box), k, w.tmp, cv::CMP_EQ);
+    c.discRadius = pk.r;
+    c.x0 = c.x1 = pk.x;
+    c.y0 = c.y1 = pk.y;
+    c.u = (pk.x + 0.5) * su;
+    c.v = (pk.y + 0.5) * sv;
+    c.radius = pk.r * su;
+    long ring = 0, ringGreen = 0;
+    fieldShare(pk.x, pk.y, 1.3 * pk.r + 1, ring, ringGreen);
+    fieldShare(pk.x, pk.y, 1.7 * pk.r + 2, ring, ringGreen);
+    c.fieldAround = ring ? static_cast<double>(ringGreen) / ring : 0;
+    if (ring < 16)
+      c.rejected = "outside the image";
+    else if (c.fieldAround < cfg_.minDiscFieldAround)
+      c.rejected = "not surrounded by the field";
+    if (!c.rejected && static_cast<int>(kept.size()) >= cfg_.maxRegions) c.rejected = "beyond maxRegions";
+    if (c.rejected)
+      candidates_.push_back(c);
+    else
+      kept.push_back(c);  // x0, y0 hold the peak until classified
+  }
+  // 5. Each kept disc's region, opened at its own scale.
+  std::vector<AnyBallCandidate> classified;
+  classified.reserve(kept.size());
+  for (AnyBallCandidate c : kept) {
+    const int R = static_cast<int>(std::ceil(3 * c.discRadius)) + 4;
+    const int px = c.x0, py = c.y0;
+    const cv::Rect box = cv::Rect(px - R, py - R, 2 * R + 1, 2 * R + 1) & cv::Rect(0, 0, W, H);
+    // A large candidate is opened on a copy of its window reduced by an integer factor q, so that
+    // the kernel radius stays at most 4 (same shapes, a fraction of the cost).
+    const double kFull = std::max(1.0, cfg_.scaleOpen * c.discRadius);
+    const int q = std::max(1, static_cast<int>(std::ceil(kFull / 4)));
+    const int k = std::max(1, static_cast<int>(std::lround(kFull / q)));
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * k + 1, 2 * k + 1));
+    if (q > 1) {
+      cv::resize(w.cand(box), w.tmp, cv::Size((box.width + q - 1) / q, (box.height + q - 1) / q), 0, 0, cv::INTER_AREA);
+      cv::threshold(w.tmp, w.roi, 127, 255, cv::THRESH_BINARY);
+    } else {
+      w.cand(box).copyTo(w.roi);
+    }
+    // Without the pattern's evidence (the white ball), a region that is round only after the opening
+    // (a painted mark with lines attached) is not taken: the raw region under the centre must itself be
+    // compact (aspect, inside the window).
+    bool rawElongated = false;
+    if (!cfg_.darkPatches) {
+      const int nr = cv::connectedComponentsWithStats(w.roi, w.labels, w.stats, w.centroids, 8, CV_32S);
+      const int lr =
+          w.labels.at<int>(std::min(w.roi.rows - 1, (py - box.y) / q), std::min(w.roi.cols - 1, (px - box.x) / q));
+      if (lr > 0 && lr < nr) {
+        const int rw = w.stats.at<int>(lr, cv::CC_STAT_WIDTH), rh = w.stats.at<int>(lr, cv::CC_STAT_HEIGHT);
+        rawElongated = static_cast<double>(std::max(rw, rh)) / std::max(1, std::min(rw, rh)) > cfg_.maxAspect;
+      }
+    }
+    // Opening with the border replicated: a ball cut by the image edge is not eroded from that side.
+    cv::morphologyEx(w.roi, w.roi, cv::MORPH_OPEN, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+    const int n = cv::connectedComponentsWithStats(w.roi, w.labels, w.stats, w.centroids, 8, CV_32S);
+    const int lab =
+        w.labels.at<int>(std::min(w.roi.rows - 1, (py - box.y) / q), std::min(w.roi.cols - 1, (px - box.x) / q));
+    if (lab <= 0 || lab >= n) {
+      c.rejected = "opened away";
+      classified.push_back(c);
+      continue;
+    }
+    const int x = w.stats.at<int>(lab, cv::CC_STAT_LEFT), y = w.stats.at<int>(lab, cv::CC_STAT_TOP);
+    const int bwq = w.stats.at<int>(lab, cv::CC_STAT_WIDTH), bhq = w.stats.at<int>(lab, cv::CC_STAT_HEIGHT);
+    const int bw = std::min(bwq * q, box.width - x * q), bh = std::min(bhq * q, box.height - y * q);
+    c.x0 = box.x + x * q;
+    c.y0 = box.y + y * q;
+    c.x1 = c.x0 + bw - 1;
+    c.y1 = c.y0 + bh - 1;
+    c.area = static_cast<double>(w.stats.at<int>(lab, cv::CC_STAT_AREA)) * q * q;
+    // Cut: by the image border, or by the window (the region goes on: not a ball on its own).
+    c.cut = c.x0 == 0 || c.y0 == 0 || c.x1 == W - 1 || c.y1 == H - 1;
+    const bool window = (x == 0 && box.x > 0) || (y == 0 && box.y > 0) || (x + bwq == w.roi.cols && box.br().x < W) ||
+                        (y + bhq == w.roi.rows && box.br().y < H);
+    c.aspect = static_cast<double>(std::max(bwq, bhq)) / std::max(1, std::min(bwq, bhq));
+    c.density = w.stats.at<int>(lab, cv::CC_STAT_AREA) / (static_cast<double>(bwq) * bhq);
+    cv::compare(w.labels(cv::Rect(x, y, bwq, bhq)), lab, w.tmp, cv::CMP_EQ);
     w.contours.clear();
     cv::findContours(w.tmp, w.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     double perim = 0;
     for (const auto& ct : w.contours) perim = std::max(perim, cv::arcLength(ct, true));
-    c.circularity = perim > 0 ? std::min(1.5, 4 * kPi * c.area / (perim * perim)) : 0;
-    // Field colour around the box (a ring 40 % of the size wide, inside the image).
-    const int mx = std::max(2, bw * 2 / 5), my = std::max(2, bh * 2 / 5);
-    long ring = 0, ringGreen = 0;
-    for (int r = std::max(0, y - my); r <= std::min(H - 1, c.y1 + my); ++r)
-      for (int q = std::max(0, x - mx); q <= std::min(W - 1, c.x1 + mx); ++q) {
-        if (r >= y && r <= c.y1 && q >= x && q <= c.x1) continue;
-        ++ring;
-        ringGreen += w.green.at<std::uint8_t>(r, q) != 0;
-      }
-    c.fieldAround = ring ? static_cast<double>(ringGreen) / ring : 0;
-    // Dark and bright shares inside the region.
-    long in = 0, dark = 0, bright = 0;
-    for (int r = y; r <= c.y1; ++r)
-      for (int q = x; q <= c.x1; ++q)
-        if (w.labels.at<int>(r, q) == k) {
+    const double areaQ = w.stats.at<int>(lab, cv::CC_STAT_AREA);
+    c.circularity = perim > 0 ? std::min(1.5, 4 * kPi * areaQ / (perim * perim)) : 0;
+    // The pattern: luma inside the region against its bright level (90th percentile).
+    int lh[256] = {0};
+    long in = 0;
+    for (int r = c.y0; r <= c.y1; ++r)
+      for (int x2 = c.x0; x2 <= c.x1; ++x2)
+        if (w.labels.at<int>((r - box.y) / q, (x2 - box.x) / q) == lab) {
+          ++lh[w.y.at<std::uint8_t>(r, x2)];
           ++in;
-          const int Y = w.y.at<std::uint8_t>(r, q);
-          dark += Y < cfg_.darkLevel * fieldY;
-          bright += Y > 1.3 * fieldY;
         }
+    int bright90 = 255;
+    for (long acc = 0, i = 255; i >= 0; --i) {
+      acc += lh[i];
+      if (acc * 10 >= in) {
+        bright90 = static_cast<int>(i);
+        break;
+      }
+    }
+    long dark = 0, bright = 0;
+    for (int i = 0; i < 256; ++i) {
+      if (i < cfg_.darkLevel * bright90) dark += lh[i];
+      if (i > cfg_.brightLevel * bright90) bright += lh[i];
+    }
     c.dark = in ? static_cast<double>(dark) / in : 0;
     c.bright = in ? static_cast<double>(bright) / in : 0;
     // Centre and radius in the input grid.
     if (c.cut) {
       // The visible part of a cut ball: the longer box side is (close to) the diameter.
       const double rad = std::max(bw, bh) / 2.0;
-      double cx = x + bw / 2.0, cy = y + bh / 2.0;
-      if (y == 0 && bh < bw) cy = c.y1 + 1 - rad;
-      if (c.y1 == H - 1 && bh < bw) cy = y + rad;
-      if (x == 0 && bw < bh) cx = c.x1 + 1 - rad;
-      if (c.x1 == W - 1 && bw < bh) cx = x + rad;
+      double cx = c.x0 + bw / 2.0, cy = c.y0 + bh / 2.0;
+      if (c.y0 == 0 && bh < bw) cy = c.y1 + 1 - rad;
+      if (c.y1 == H - 1 && bh < bw) cy = c.y0 + rad;
+      if (c.x0 == 0 && bw < bh) cx = c.x1 + 1 - rad;
+      if (c.x1 == W - 1 && bw < bh) cx = c.x0 + rad;
       c.u = cx * su;
       c.v = cy * sv;
       c.radius = rad * su;
     } else {
-      c.u = (w.centroids.at<double>(k, 0) + 0.5) * su;
-      c.v = (w.centroids.at<double>(k, 1) + 0.5) * sv;
+      c.u = (box.x + (w.centroids.at<double>(lab, 0) + 0.5) * q) * su;
+      c.v = (box.y + (w.centroids.at<double>(lab, 1) + 0.5) * q) * sv;
       c.radius = std::sqrt(c.area / kPi) * su;
     }
-    if (c.area > cfg_.maxAreaFraction * W * H)
+    // The field around the region: the rings at 1.3 and 1.7 times its equivalent radius.
+    {
+      const double re = std::sqrt(c.area / kPi);
+      const double cx = box.x + (w.centroids.at<double>(lab, 0) + 0.5) * q - 0.5,
+                   cy = box.y + (w.centroids.at<double>(lab, 1) + 0.5) * q - 0.5;
+      long ring = 0, ringGreen = 0;
+      fieldShare(cx, cy, 1.3 * re + 1, ring, ringGreen);
+      fieldShare(cx, cy, 1.7 * re + 2, ring, ringGreen);
+      c.fieldAround = ring ? static_cast<double>(ringGreen) / ring : 0;
+    }
+    if (window)
+      c.rejected = "part of a larger region";
+    else if (c.fieldAround < cfg_.minFieldAround)
+      c.rejected = "not surrounded by the field";
+    else if (c.area < cfg_.minArea)
+      c.rejected = "too small";
+    else if (c.area > cfg_.maxAreaFraction * W * H)
       c.rejected = "too large";
     else if (!c.cut && c.aspect > cfg_.maxAspect)
       c.rejected = "elongated";
+    else if (!c.cut && rawElongated)
+      c.rejected = "elongated before the opening (no pattern evidence)";
     else if (c.circularity < (c.cut ? 0.5 * cfg_.minCircularity : cfg_.minCircularity))
       c.rejected = "not round";
     else if (c.density < cfg_.minDensity)
       c.rejected = "not dense";
-    else if (c.fieldAround < cfg_.minFieldAround)
-      c.rejected = "not surrounded by the field";
-    else if (cfg_.darkPatches &&
-             (c.dark < cfg_.minDarkShare || c.dark > cfg_.maxDarkShare || c.bright < cfg_.minBrightShare))
+    else if (const char* why = sizeCheck(c))
+      c.rejected = why;
+    else if (cfg_.darkPatches && (c.dark < cfg_.minDarkShare || c.dark > cfg_.maxDarkShare ||
+                                  c.bright < cfg_.minBrightShare || bright90 <= fieldY))
       c.rejected = "no black-and-white pattern";
-    if (!c.rejected) {
-      c.score = std::min(1.0, c.circularity) * c.density / 0.785 * c.fieldAround / std::max(1.0, c.aspect);
-      if (best < 0 || c.score > candidates_[best].score) best = static_cast<int>(candidates_.size());
-    }
-    candidates_.push_back(c);
+    if (!c.rejected)
+      c.score =
+          std::min(1.0, c.circularity) * std::min(1.0, c.density / 0.785) * c.fieldAround / std::max(1.0, c.aspect);
+    classified.push_back(c);
   }
-  if (best < 0) return false;
-  const AnyBallCandidate& c = candidates_[best];
-  BallPercept p;
-  p.u = c.u;
-  p.v = c.v;
-  p.radius = c.radius;
-  p.cutByEdge = c.cut;
-  p.confidence = std::clamp(c.score, 0.0, 1.0);
-  p.source = BallPercept::Source::AnyColour;
-  p.ground = ballGround(ctx ? ctx->camera : nullptr, c.u, c.v, cfg_.ballRadius_m);
-  percepts.ball = p;
+  // Accepted regions, best first, none overlapping a better one.
+  std::vector<const AnyBallCandidate*> acc;
+  for (const AnyBallCandidate& c : classified)
+    if (!c.rejected) acc.push_back(&c);
+  std::stable_sort(acc.begin(), acc.end(),
+                   [](const AnyBallCandidate* a, const AnyBallCandidate* b) { return a->score > b->score; });
+  for (const AnyBallCandidate* c : acc) {
+    bool overlaps = false;
+    for (const BallPercept& b : balls_)
+      overlaps = overlaps || std::hypot(b.u - c->u, (b.v - c->v) * aspect) < b.radius + c->radius;
+    if (overlaps) continue;
+    BallPercept p;
+    p.u = c->u;
+    p.v = c->v;
+    p.radius = c->radius;
+    p.cutByEdge = c->cut;
+    p.confidence = std::clamp(c->score, 0.0, 1.0);
+    p.source = BallPercept::Source::AnyColour;
+    p.ground = ballGround(cam, c->u, c->v, cfg_.ballRadius_m);
+    balls_.push_back(p);
+  }
+  candidates_.insert(candidates_.end(), classified.begin(), classified.end());
+  if (balls_.empty()) return false;
+  percepts.ball = balls_.front();
   return true;
 }
 
