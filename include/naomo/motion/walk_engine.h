@@ -50,6 +50,12 @@ struct WalkParameters {
   double maxAccX = 0.4, maxAccY = 0.4, maxAccOmega = 2.0;            // per second
   double gyroPitchGain = 0.05, gyroRollGain = 0.05;                  // rad per rad/s at the ankles
   double armSwing = 0.0;                                             // rad of shoulder pitch per m of foot travel
+  // Whole-body CoM tracking: the torso is moved so that the CoM of the whole commanded body (legs,
+  // arms, head, from the model's masses) is where the LIPM's CoM is, not a fixed point of the torso.
+  // Each cycle starts from the last cycle's correction and refines it comIterations times (an IK solve
+  // each); what remains is carried over to the next cycle. false: the stand pose's fixed CoM offset.
+  bool comTracking = true;
+  int comIterations = 1;  // 0..4
 };
 
 // What the engine planned and computed this cycle (walk odometry frame).
@@ -108,8 +114,13 @@ class WalkEngine {
   void step(JointVector& q, double gyroX = 0, double gyroY = 0);
   const WalkState& state() const { return state_; }
 
-  // Torso pose in the odometry frame (3-D) for the current state.
-  Eigen::Isometry3d torsoPose() const;
+  // Torso pose in the odometry frame (3-D) of the latest step() (after the whole-body CoM correction).
+  Eigen::Isometry3d torsoPose() const {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = torsoR_;
+    t.translation() = torsoP_;
+    return t;
+  }
   // The legs' joint angles for given sole poses (odometry frame, z of sole on the ground + lift) and
   // a torso pose; false when the IK did not reach them (the nearest reachable angles are written).
   bool legJoints(const Eigen::Isometry3d& torso, const Eigen::Isometry3d& leftSole, const Eigen::Isometry3d& rightSole,
@@ -118,6 +129,9 @@ class WalkEngine {
   JointVector standPose() const;
   // CoM in the torso frame at the stand pose (m).
   const Eigen::Vector3d& comInTorso() const { return comInTorso_; }
+  // The whole-body CoM of q in the torso frame (m), from the model's link masses; the same figure as
+  // Kinematics::com(q) without its allocations (the hot path).
+  Eigen::Vector3d comOf(const JointVector& q) const;
 
  private:
   struct Step {
@@ -128,18 +142,43 @@ class WalkEngine {
     Eigen::Vector2d zmpFrom{0, 0};  // ZMP reference at the start of the step
   };
   int startCycles() const;
+  Eigen::Isometry3d torsoGuess() const;  // torso from the LIPM CoM and the stand pose's CoM offset
   void planFuture();
   Step nextStep(const Step& prev, const Velocity& v) const;
   void fillReference();
   void advanceVelocity();
+  Velocity accelerated(const Velocity& v) const;  // v moved toward target_ for one cycle
   Eigen::Vector2d footCentre(const Pose2& sole) const;
+  // Leg IK for the soles with the torso moved toward putting the whole body's CoM at comXY (ground,
+  // odometry frame), `iterations` times; torso is updated. False when the IK did not reach the soles.
+  bool solveBody(Eigen::Isometry3d& torso, const Eigen::Isometry3d& leftSole, const Eigen::Isometry3d& rightSole,
+                 const Eigen::Vector2d& comXY, int iterations, JointVector& q) const;
+  // One link with mass (or an ancestor of one) in tree order: pose = parent * origin * Rot(axis, q).
+  struct MassNode {
+    int parent = -1;  // index in massTree_, -1: the torso
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::UnitZ();
+    int joint = -1;  // JointVector index, -1: fixed
+    double mass = 0;
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  };
+  static constexpr std::size_t kMaxMassNodes = 64;
+  void buildMassTree();
 
   const Kinematics& kin_;
   WalkParameters p_;
   double dt_;
   int stepCycles_ = 15, dsCycles_ = 3;
   double zc_ = 0.26;
+  double hipZ_ = 0.085;  // hip joints below the torso origin (m)
+  // The torso of the latest step (kept as plain 3x3 and 3x1 members: no 16-byte aligned type in the class).
+  Eigen::Matrix3d torsoR_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d torsoP_ = Eigen::Vector3d::Zero();
+  double comCorrX_ = 0, comCorrY_ = 0;  // torso correction of the last cycle (torso's yaw frame, m)
   Eigen::Vector3d comInTorso_ = Eigen::Vector3d::Zero();
+  std::vector<MassNode> massTree_;
+  Eigen::Vector3d rootMassMoment_ = Eigen::Vector3d::Zero();  // torso link: mass * CoM
+  double totalMass_ = 0;
   PreviewController preview_;
   Eigen::Vector3d cx_ = Eigen::Vector3d::Zero(), cy_ = Eigen::Vector3d::Zero();
   double ex_ = 0, ey_ = 0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "naomo/kinematics/balance.h"
 #include "naomo/kinematics/ik.h"
@@ -97,17 +98,20 @@ double PreviewController::step(Eigen::Vector3d& x, double& e, const double* ref)
 // ---------------------------------------------------------------------------------------------
 WalkEngine::WalkEngine(const Kinematics& kin, const WalkParameters& p, double dt) : kin_(kin), p_(p), dt_(dt) {
   if (!(dt > 0) || !(p.stepDuration > 2 * dt) || !(p.doubleSupportRatio >= 0 && p.doubleSupportRatio < 0.9) ||
-      !(p.hipHeight > 0.1 && p.hipHeight < 0.26) || !(p.footSeparation > 0.05) || !(p.previewTime > 0.2))
+      !(p.hipHeight > 0.1 && p.hipHeight < 0.26) || !(p.footSeparation > 0.05) || !(p.previewTime > 0.2) ||
+      p.comIterations < 0 || p.comIterations > 4)
     throw std::invalid_argument(
         "WalkEngine: parameters out of range (stepDuration > 2 cycles, doubleSupportRatio "
-        "0..0.9, hipHeight 0.1..0.26 m, footSeparation > 0.05 m, previewTime > 0.2 s)");
+        "0..0.9, hipHeight 0.1..0.26 m, footSeparation > 0.05 m, previewTime > 0.2 s, comIterations 0..4)");
   stepCycles_ = std::max(3, static_cast<int>(std::lround(p.stepDuration / dt)));
   dsCycles_ = std::clamp(static_cast<int>(std::lround(p.stepDuration * p.doubleSupportRatio / dt)), 0, stepCycles_ - 2);
-  // CoM of the stand pose in the torso frame (feet below the hips, torso upright).
-  const JointVector q0 = standPose();
-  comInTorso_ = kin_.com(q0);
-  const double hipZ = -kin_.model().joint("LHipYawPitch").origin.translation().z();
-  zc_ = p_.hipHeight + hipZ + comInTorso_.z();
+  hipZ_ = -kin_.model().joint("LHipYawPitch").origin.translation().z();
+  buildMassTree();
+  // CoM of the stand pose in the torso frame (feet below the hips, torso pitched by torsoPitch): the
+  // first guess of the torso's offset, refined every cycle by solveBody.
+  comInTorso_ = comOf(standPose());
+  comInTorso_ = comOf(standPose());
+  zc_ = p_.hipHeight + hipZ_ + comInTorso_.z();
   const std::size_t n = static_cast<std::size_t>(std::lround(p.previewTime / dt));
   preview_.design(dt, zc_, n, p.qWeight, p.rWeight);
   refX_.assign(n + 1, 0.0);
@@ -126,11 +130,108 @@ JointVector WalkEngine::standPose() const {
   q[index(Joint::RElbowYaw)] = 1.2f;
   q[index(Joint::RElbowRoll)] = 0.45f;
   Eigen::Isometry3d torso = Eigen::Isometry3d::Identity();
-  const double hipZ = -kin_.model().joint("LHipYawPitch").origin.translation().z();
-  torso.translation() = Eigen::Vector3d(p_.zmpOffsetX - comInTorso_.x() - p_.comOffsetX, 0, p_.hipHeight + hipZ);
   torso.linear() = Eigen::AngleAxisd(p_.torsoPitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  legJoints(torso, soleIso({0, p_.footSeparation / 2, 0}, 0), soleIso({0, -p_.footSeparation / 2, 0}, 0), q);
+  const Eigen::Vector3d off = torso.linear() * Eigen::Vector3d(comInTorso_.x() + p_.comOffsetX, comInTorso_.y(), 0);
+  torso.translation() = Eigen::Vector3d(p_.zmpOffsetX - off.x(), -off.y(), p_.hipHeight + hipZ_);
+  solveBody(torso, soleIso({0, p_.footSeparation / 2, 0}, 0), soleIso({0, -p_.footSeparation / 2, 0}, 0),
+            Eigen::Vector2d(p_.zmpOffsetX - p_.comOffsetX, 0), p_.comTracking ? 4 : 0, q);
   return q;
+}
+
+void WalkEngine::buildMassTree() {
+  const RobotModel& m = kin_.model();
+  const auto& links = m.links();
+  const auto& joints = m.joints();
+  auto linkIndex = [&](const std::string& name) {
+    for (std::size_t i = 0; i < links.size(); ++i)
+      if (links[i].name == name) return static_cast<int>(i);
+    return -1;
+  };
+  const int root = linkIndex(m.root());
+  if (root < 0) throw std::invalid_argument("WalkEngine: the model's root link '" + m.root() + "' has no entry");
+  // Parents before children: joints whose parent link is already placed, until none is left.
+  std::vector<int> nodeOfLink(links.size(), -2);  // -2: not reached, -1: the root
+  nodeOfLink[static_cast<std::size_t>(root)] = -1;
+  std::vector<MassNode> tree;
+  std::vector<bool> used(joints.size(), false);
+  for (bool added = true; added;) {
+    added = false;
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      if (used[j]) continue;
+      const int pl = linkIndex(joints[j].parent), cl = linkIndex(joints[j].child);
+      if (pl < 0 || cl < 0 || nodeOfLink[static_cast<std::size_t>(pl)] == -2) continue;
+      used[j] = true;
+      added = true;
+      MassNode n;
+      n.parent = nodeOfLink[static_cast<std::size_t>(pl)];
+      n.R = joints[j].origin.linear();
+      n.p = joints[j].origin.translation();
+      n.axis = joints[j].axis;
+      const auto jv = jointFromName(joints[j].name);
+      n.joint = (!joints[j].fixed && jv) ? static_cast<int>(index(*jv)) : -1;
+      n.mass = links[static_cast<std::size_t>(cl)].mass;
+      n.com = links[static_cast<std::size_t>(cl)].com;
+      nodeOfLink[static_cast<std::size_t>(cl)] = static_cast<int>(tree.size());
+      tree.push_back(n);
+    }
+  }
+  // Keep the links with mass and their ancestors.
+  std::vector<bool> keep(tree.size(), false);
+  for (std::size_t i = tree.size(); i-- > 0;) {
+    if (tree[i].mass > 0) keep[i] = true;
+    if (keep[i] && tree[i].parent >= 0) keep[static_cast<std::size_t>(tree[i].parent)] = true;
+  }
+  std::vector<int> remap(tree.size(), -1);
+  massTree_.clear();
+  totalMass_ = links[static_cast<std::size_t>(root)].mass;
+  rootMassMoment_ = links[static_cast<std::size_t>(root)].mass * links[static_cast<std::size_t>(root)].com;
+  for (std::size_t i = 0; i < tree.size(); ++i) {
+    if (!keep[i]) continue;
+    MassNode n = tree[i];
+    n.parent = n.parent >= 0 ? remap[static_cast<std::size_t>(n.parent)] : -1;
+    remap[i] = static_cast<int>(massTree_.size());
+    massTree_.push_back(n);
+    totalMass_ += n.mass;
+  }
+  if (massTree_.size() > kMaxMassNodes || !(totalMass_ > 0))
+    throw std::invalid_argument("WalkEngine: the model has " + std::to_string(massTree_.size()) +
+                                " links with mass (at most " + std::to_string(kMaxMassNodes) +
+                                ") and a total mass of " + std::to_string(totalMass_) + " kg (must be positive)");
+}
+
+Eigen::Vector3d WalkEngine::comOf(const JointVector& q) const {
+  std::array<Eigen::Matrix3d, kMaxMassNodes> R;
+  std::array<Eigen::Vector3d, kMaxMassNodes> P;
+  Eigen::Vector3d sum = rootMassMoment_;
+  for (std::size_t i = 0; i < massTree_.size(); ++i) {
+    const MassNode& n = massTree_[i];
+    Eigen::Matrix3d rl = n.R;
+    if (n.joint >= 0)
+      rl = rl * Eigen::AngleAxisd(static_cast<double>(q[static_cast<std::size_t>(n.joint)]), n.axis).toRotationMatrix();
+    if (n.parent < 0) {
+      R[i] = rl;
+      P[i] = n.p;
+    } else {
+      const std::size_t pi = static_cast<std::size_t>(n.parent);
+      R[i] = R[pi] * rl;
+      P[i] = P[pi] + R[pi] * n.p;
+    }
+    sum += n.mass * (P[i] + R[i] * n.com);
+  }
+  return sum / totalMass_;
+}
+
+bool WalkEngine::solveBody(Eigen::Isometry3d& torso, const Eigen::Isometry3d& leftSole,
+                           const Eigen::Isometry3d& rightSole, const Eigen::Vector2d& comXY, int iterations,
+                           JointVector& q) const {
+  bool ok = legJoints(torso, leftSole, rightSole, q);
+  for (int it = 0; it < iterations; ++it) {
+    const Eigen::Vector3d c = torso * comOf(q);
+    torso.translation().x() += comXY.x() - c.x();
+    torso.translation().y() += comXY.y() - c.y();
+    ok = legJoints(torso, leftSole, rightSole, q);
+  }
+  return ok;
 }
 
 void WalkEngine::reset() {
@@ -148,6 +249,11 @@ void WalkEngine::reset() {
   restFrom_ = Eigen::Vector2d(p_.zmpOffsetX, 0);
   std::fill(refX_.begin(), refX_.end(), p_.zmpOffsetX);
   std::fill(refY_.begin(), refY_.end(), 0.0);
+  state_.com = Eigen::Vector2d(p_.zmpOffsetX, 0);
+  comCorrX_ = comCorrY_ = 0;  // comInTorso_ is the stand pose's own CoM: no correction at rest
+  const Eigen::Isometry3d t0 = torsoGuess();
+  torsoR_ = t0.linear();
+  torsoP_ = t0.translation();
 }
 
 Eigen::Vector2d WalkEngine::footCentre(const Pose2& sole) const {
@@ -155,11 +261,12 @@ Eigen::Vector2d WalkEngine::footCentre(const Pose2& sole) const {
   return {c.x, c.y};
 }
 
-void WalkEngine::advanceVelocity() {
-  vel_.vx = moveToward(vel_.vx, target_.vx, p_.maxAccX * dt_);
-  vel_.vy = moveToward(vel_.vy, target_.vy, p_.maxAccY * dt_);
-  vel_.omega = moveToward(vel_.omega, target_.omega, p_.maxAccOmega * dt_);
+Velocity WalkEngine::accelerated(const Velocity& v) const {
+  return {moveToward(v.vx, target_.vx, p_.maxAccX * dt_), moveToward(v.vy, target_.vy, p_.maxAccY * dt_),
+          moveToward(v.omega, target_.omega, p_.maxAccOmega * dt_)};
 }
+
+void WalkEngine::advanceVelocity() { vel_ = accelerated(vel_); }
 
 namespace {
 bool isZero(const Velocity& v) { return v.vx == 0 && v.vy == 0 && v.omega == 0; }
@@ -193,12 +300,19 @@ WalkEngine::Step WalkEngine::nextStep(const Step& prev, const Velocity& v) const
 void WalkEngine::planFuture() {
   // plan_[0] is the step in execution (when inStep_); the rest follow from the current velocity.
   const int horizon = static_cast<int>(refX_.size());
-  int covered = inStep_ ? (plan_[0].first ? stepCycles_ + startCycles() : stepCycles_) - cycleInStep_ : 0;
+  int covered = inStep_ ? (plan_[0].first ? startCycles() : dsCycles_) + stepCycles_ - dsCycles_ - cycleInStep_ : 0;
   planCount_ = inStep_ ? 1 : 0;
   if (!inStep_) return;
+  // The velocity each step will start with: the previous step ends in the cycle covered - 1 cycles from
+  // now, when vel_ has moved toward the target that many times (the same steps as advanceVelocity, so
+  // the plan and the execution agree to the bit). A change of the command, a stop above all, so shows
+  // in the preview at once rather than when the step starts.
+  Velocity v = vel_;
+  int advanced = 0;
   while (planCount_ < kPlanSize && covered < horizon && !plan_[planCount_ - 1].closing) {
     const Step& prev = plan_[planCount_ - 1];
-    Step s = nextStep(prev, vel_);
+    for (; advanced < covered - 1; ++advanced) v = accelerated(v);
+    Step s = nextStep(prev, v);
     // Already side by side after prev: nothing more to do.
     if (s.closing) {
       const Pose2 rel = relative(s.swingFrom, s.swingTo);
@@ -335,10 +449,30 @@ void WalkEngine::step(JointVector& q, double gyroX, double gyroY) {
 
   // Legs through the IK.
   const bool leftSwinging = inStep_ && !leftSupport;
-  const Eigen::Isometry3d torso = torsoPose();
+  Eigen::Isometry3d torso = torsoGuess();
   const Eigen::Isometry3d l = soleIso(state_.leftFoot, leftSwinging ? lift : 0.0);
   const Eigen::Isometry3d r = soleIso(state_.rightFoot, (inStep_ && !rightSupport) ? lift : 0.0);
-  state_.ikReachable = legJoints(torso, l, r, q);
+  const double yaw = lerp(state_.leftFoot, state_.rightFoot, 0.5).theta;
+  const Eigen::Vector2d comXY = state_.com - p_.comOffsetX * Eigen::Vector2d(std::cos(yaw) * std::cos(p_.torsoPitch),
+                                                                             std::sin(yaw) * std::cos(p_.torsoPitch));
+  if (p_.comTracking) {
+    // Start from the correction of the last cycle (it changes by about a millimetre per cycle), refine it
+    // comIterations times, and carry the remaining error over to the next cycle.
+    const double c = std::cos(yaw), sn = std::sin(yaw);
+    torso.translation().x() += c * comCorrX_ - sn * comCorrY_;
+    torso.translation().y() += sn * comCorrX_ + c * comCorrY_;
+    state_.ikReachable = solveBody(torso, l, r, comXY, p_.comIterations, q);
+    const Eigen::Vector3d com = torso * comOf(q);
+    const Eigen::Vector3d guess = torsoGuess().translation();
+    const double ex = torso.translation().x() - guess.x() + comXY.x() - com.x();
+    const double ey = torso.translation().y() - guess.y() + comXY.y() - com.y();
+    comCorrX_ = c * ex + sn * ey;
+    comCorrY_ = -sn * ex + c * ey;
+  } else {
+    state_.ikReachable = legJoints(torso, l, r, q);
+  }
+  torsoR_ = torso.linear();
+  torsoP_ = torso.translation();
   // Gyro feedback at the ankles (damps the torso's pitch and roll rates).
   const float dp = static_cast<float>(p_.gyroPitchGain * gyroY), dr = static_cast<float>(p_.gyroRollGain * gyroX);
   q[index(Joint::LAnklePitch)] += dp;
@@ -353,15 +487,14 @@ void WalkEngine::step(JointVector& q, double gyroX, double gyroY) {
   }
 }
 
-Eigen::Isometry3d WalkEngine::torsoPose() const {
+Eigen::Isometry3d WalkEngine::torsoGuess() const {
   const double yaw = lerp(state_.leftFoot, state_.rightFoot, 0.5).theta;
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() =
       (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p_.torsoPitch, Eigen::Vector3d::UnitY()))
           .toRotationMatrix();
-  const double hipZ = -kin_.model().joint("LHipYawPitch").origin.translation().z();
   const Eigen::Vector3d comOff = t.linear() * Eigen::Vector3d(comInTorso_.x() + p_.comOffsetX, comInTorso_.y(), 0);
-  t.translation() = Eigen::Vector3d(state_.com.x() - comOff.x(), state_.com.y() - comOff.y(), p_.hipHeight + hipZ);
+  t.translation() = Eigen::Vector3d(state_.com.x() - comOff.x(), state_.com.y() - comOff.y(), p_.hipHeight + hipZ_);
   return t;
 }
 

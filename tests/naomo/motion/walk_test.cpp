@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "motion_test_util.h"
@@ -151,4 +153,93 @@ TEST(WalkEngine, AtRestTheLegsHoldTheStandPose) {
   const Eigen::Isometry3d l = kin().fk(Chain::LLeg, s), r = kin().fk(Chain::RLeg, s);
   EXPECT_NEAR(l.translation().y() - r.translation().y(), WalkParameters{}.footSeparation, 1e-4);
   EXPECT_GT(s[index(Joint::LKneePitch)], 0.3f);
+}
+
+TEST(WalkEngine, ComOfIsTheModelsWholeBodyCom) {
+  // The walk's allocation-free CoM against Kinematics::com (the reference) at random joint angles.
+  WalkEngine w(kin(), WalkParameters{}, 0.02);
+  std::mt19937 rng(8);
+  for (int k = 0; k < 50; ++k) {
+    JointVector q{};
+    for (std::size_t i = 0; i < kJointCount; ++i) {
+      const auto& j = kin().model().joint(kJointNames[i]);
+      q[i] = static_cast<float>(std::uniform_real_distribution<double>(j.lower, j.upper)(rng));
+    }
+    q[index(Joint::RHipYawPitch)] = q[index(Joint::LHipYawPitch)];
+    const Eigen::Vector3d a = w.comOf(q), b = kin().com(q);
+    EXPECT_NEAR((a - b).norm(), 0.0, 1e-9) << "sample " << k;
+  }
+}
+
+namespace {
+// The largest distance (m) on the ground between the whole-body CoM of the commanded legs (placed by
+// the torso pose the engine used) and the LIPM's CoM, over a walk at v.
+double worstComError(const Velocity& v, bool tracking, double dt = 0.02) {
+  WalkParameters p;
+  p.comTracking = tracking;
+  WalkEngine w(kin(), p, dt);
+  JointVector q = w.standPose();
+  double worst = 0;
+  const int n = static_cast<int>(2.0 / dt);
+  for (int k = 0; k < n + static_cast<int>(1.5 / dt); ++k) {
+    w.setTarget(k < n ? v : Velocity{});
+    w.step(q);
+    const Eigen::Vector3d c = w.torsoPose() * kin().com(q);
+    worst = std::max(worst, (c.head<2>() - w.state().com).norm());
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(WalkEngine, TheWholeBodyComFollowsThePendulum) {
+  // The swing leg's mass moves the robot's CoM away from a fixed point of the torso; the engine moves
+  // the torso so that the whole body's CoM is where the preview controller put the LIPM's (within 1 mm,
+  // against several mm with the stand pose's fixed offset).
+  for (const Velocity& v : {Velocity{0.237, 0, 0}, Velocity{0.07, 0.07, 0}, Velocity{0, 0, 0.6}}) {
+    EXPECT_LT(worstComError(v, true), 0.001) << v.vx << " " << v.vy << " " << v.omega;
+    EXPECT_LT(worstComError(v, true, 0.01), 0.001) << v.vx << " " << v.vy << " " << v.omega << " at 10 ms";
+  }
+  EXPECT_GT(worstComError({0.237, 0, 0}, false), 0.003);
+}
+
+TEST(WalkEngine, AStopAtAnyPointOfTheStepKeepsThePlannedZmpInside) {
+  // The stop request at every cycle of two steps of a 0.6 rad/s turn: the plan ramps the velocity down
+  // in the preview at once, so the LIPM's ZMP stays in the planned support polygon in 99 % of the cycles
+  // after the request. Every third phase under qemu and in the Debug build (slower).
+  const double dt = 0.02;
+  const int stepCycles = 15, stride = naomo_motion_test::kScale == 4 ? 1 : 3;
+  std::size_t cycles = 0, inside = 0;
+  for (int off = 0; off < 2 * stepCycles; off += stride) {
+    WalkEngine w(kin(), WalkParameters{}, dt);
+    JointVector q = w.standPose();
+    const int n = static_cast<int>(1.0 / dt) + off;
+    for (int k = 0; k < n + static_cast<int>(2.5 / dt); ++k) {
+      w.setTarget(k < n ? Velocity{0, 0, 0.6} : Velocity{});
+      w.step(q);
+      if (k < n) continue;
+      const WalkState& s = w.state();
+      std::vector<Eigen::Vector2d> pts;
+      for (int f = 0; f < 2; ++f) {
+        if (!(f == 0 ? s.leftSupport : s.rightSupport)) continue;
+        const Pose2& p = f == 0 ? s.leftFoot : s.rightFoot;
+        for (double fx : {0.07025, -0.03025})
+          for (double fy : {0.0299, -0.0231}) {
+            const Pose2 c = compose(p, {fx, f == 0 ? fy : -fy, 0});
+            pts.emplace_back(c.x, c.y);
+          }
+      }
+      ++cycles;
+      inside += checkStability(convexHull(pts), s.zmp).stable ? 1 : 0;
+    }
+    EXPECT_TRUE(w.standing()) << "stop after " << off << " cycles";
+  }
+  EXPECT_GE(static_cast<double>(inside) / static_cast<double>(cycles), 0.99) << inside << " of " << cycles;
+}
+
+TEST(WalkEngine, RejectsBadComIterations) {
+  WalkParameters p;
+  p.comIterations = -1;
+  EXPECT_THROW(WalkEngine(kin(), p, 0.02), std::invalid_argument);
+  p.comIterations = 5;
+  EXPECT_THROW(WalkEngine(kin(), p, 0.02), std::invalid_argument);
 }
