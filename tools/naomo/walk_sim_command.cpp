@@ -1,4 +1,4 @@
-// naomo walk-sim --backend mujoco|kinematic --scenario straight|turn|diagonal|arc|start-stop|push|getup
+// naomo walk-sim --backend mujoco|kinematic --scenario straight|turn|diagonal|arc|start-stop|push|getup|kick
 //   [--distance M] [--speed V] [--turn-rate W] [--radius R] [--cycles N] [--push-force N]
 //   [--cycle-ms 20] [--model V40] [--mjcf FILE] [--plot FILE.png] [--json] [--trace]
 // (--torque-scale K: the servos' torque limits times K, for sensitivity studies only.)
@@ -83,6 +83,11 @@ struct Result {
   // getup
   bool frontOk = false, backOk = false;
   double frontTime = -1, backTime = -1;
+  // kick: measured ZMP in the Kick state (all, and with one foot only on the ground), the ball
+  std::uint64_t kickZmpCycles = 0, kickZmpInside = 0, kickSingleCycles = 0, kickSingleInside = 0;
+  double kickMinMargin = std::numeric_limits<double>::infinity();
+  double kickTime = -1, ballSpeed = 0, ballDistance = 0, ballDirection = 0;
+  bool kickDone = false, hasBall = false;
 };
 
 class Runner {
@@ -167,6 +172,16 @@ class Runner {
           if (b.rightFootContact) pts.push_back(b.soleCorners[static_cast<std::size_t>(4 + k)]);
         }
         const auto poly = naomo::convexHull(pts);
+        if (ms.state == MotionState::Kick && poly.size() >= 3) {
+          const auto stab = naomo::checkStability(poly, zmp);
+          ++res.kickZmpCycles;
+          res.kickZmpInside += stab.stable ? 1 : 0;
+          res.kickMinMargin = std::min(res.kickMinMargin, stab.margin);
+          if (b.leftFootContact != b.rightFootContact) {
+            ++res.kickSingleCycles;
+            res.kickSingleInside += stab.stable ? 1 : 0;
+          }
+        }
         if (walking && ms.state == MotionState::Walk && poly.size() >= 3) {
           const auto stab = naomo::checkStability(poly, zmp);
           ++res.zmpCycles;
@@ -294,9 +309,9 @@ int walkSim(int argc, char** argv) {
       sc.vx = speed, sc.cycles = static_cast<int>(num("cycles", 20)), sc.duration = 2.0;
     } else if (scenario == "push") {
       sc.vx = speed, sc.duration = 6.0, sc.pushForce = num("push-force", 10.0);
-    } else if (scenario != "getup") {
+    } else if (scenario != "getup" && scenario != "kick") {
       throw naomo_tool::UsageError("unknown scenario '" + scenario +
-                                   "' (known: straight, turn, diagonal, arc, start-stop, push, getup)");
+                                   "' (known: straight, turn, diagonal, arc, start-stop, push, getup, kick)");
     }
 
     std::unique_ptr<naomo::dcm::JointBackend> backend;
@@ -309,7 +324,10 @@ int walkSim(int argc, char** argv) {
 #ifdef NAOMO_HAVE_MUJOCO
       naomo::sim::MuJoCoOptions o;
       const std::string model = a.get("model", "V40");
-      o.modelFile = a.has("mjcf") ? a.get("mjcf") : naomo_tool::modelDir(a) + "/mjcf/nao" + model + ".xml";
+      // The kick runs in the scene with the ball in front of the right foot.
+      o.modelFile = a.has("mjcf")
+                        ? a.get("mjcf")
+                        : naomo_tool::modelDir(a) + "/mjcf/nao" + model + (scenario == "kick" ? "_ball" : "") + ".xml";
       o.period_us = cycleMs * 1000;
       o.torqueScale = num("torque-scale", 1.0);
       auto s = std::make_unique<naomo::sim::MuJoCoBackend>(o);
@@ -391,6 +409,52 @@ int walkSim(int argc, char** argv) {
       res.completed = res.frontOk && res.backOk;
       if (!physics) res.note = "kinematic backend: lying faked through the IMU angles; proves the automaton only";
       res.fell = !res.completed;
+    } else if (scenario == "kick") {
+      // Stand, kick forward with the right foot, stand again; the ball (MuJoCo) lies in front of it.
+      if (!settleStanding(r, 4.0, false)) return fail();
+      Eigen::Vector3d ball0(0, 0, 0);
+#ifdef NAOMO_HAVE_MUJOCO
+      if (sim) {
+        const auto tr = sim->truth();
+        res.hasBall = tr.hasBall;
+        ball0 = tr.ballPos;
+      }
+#endif
+      const auto rep = r.mc().kick(naomo::motion::KickFoot::Right);
+      if (!rep.accepted) res.note = rep.message;
+      const double t0 = r.t();
+      bool sawKick = false;
+      while (!res.fell && r.t() - t0 < 8.0) {
+        if (!r.cycle(false)) return fail();
+        const auto st = r.mc().state();
+        if (st == MotionState::Kick) sawKick = true;
+#ifdef NAOMO_HAVE_MUJOCO
+        if (sim && res.hasBall) res.ballSpeed = std::max(res.ballSpeed, sim->truth().ballVel.head<2>().norm());
+#endif
+        if (sawKick && st == MotionState::Stand) {
+          res.kickDone = true;
+          res.kickTime = r.t() - t0;
+          break;
+        }
+      }
+      // Stand for 2 s more (no fall), while the ball rolls.
+      const double t1 = r.t();
+      while (!res.fell && r.t() - t1 < 2.0) {
+        if (!r.cycle(false)) return fail();
+#ifdef NAOMO_HAVE_MUJOCO
+        if (sim && res.hasBall) res.ballSpeed = std::max(res.ballSpeed, sim->truth().ballVel.head<2>().norm());
+#endif
+      }
+#ifdef NAOMO_HAVE_MUJOCO
+      if (sim && res.hasBall) {
+        const Eigen::Vector3d d = sim->truth().ballPos - ball0;
+        res.ballDistance = d.head<2>().norm();
+        res.ballDirection = std::atan2(d.y(), d.x());
+      }
+#endif
+      res.time = r.t() - t0;
+      res.completed = res.kickDone && !res.fell;
+      if (!physics) res.note = "kinematic backend: no ball, no physics";
     } else {
       // Stand first (the controller's Init), then walk.
       if (!settleStanding(r, 4.0, false)) return fail();
@@ -500,14 +564,22 @@ int walkSim(int argc, char** argv) {
           "\"planned_zmp_inside_ratio\": %.4f, \"max_joint_limit_violation_rad\": %.6g, "
           "\"commanded\": {\"vx\": %.3f, \"vy\": %.3f, \"omega\": %.3f}, \"start_stop_cycles\": %d, "
           "\"fall_time_s\": %.2f, \"getup_front_ok\": %s, \"getup_back_ok\": %s, \"getup_front_s\": %.2f, "
-          "\"getup_back_s\": %.2f, \"controller_falls\": %llu, \"final_state\": \"%s\", \"note\": \"%s\"}\n",
+          "\"getup_back_s\": %.2f, \"kick_done\": %s, \"kick_time_s\": %.2f, \"kick_zmp_inside_ratio\": %.4f, "
+          "\"kick_single_support_cycles\": %llu, \"kick_single_support_zmp_inside_ratio\": %.4f, "
+          "\"kick_min_zmp_margin_m\": %.4f, \"ball\": %s, \"ball_max_speed_mps\": %.3f, \"ball_distance_m\": %.3f, "
+          "\"ball_direction_rad\": %.3f, \"controller_falls\": %llu, \"final_state\": \"%s\", \"note\": \"%s\"}\n",
           backendName.c_str(), scenario.c_str(), res.fell ? "true" : "false", res.completed ? "true" : "false",
           res.distance, res.time, res.speed, res.turnRate, res.steadySpeed, res.steadyTurn, res.heading, res.lateral,
           ratio, static_cast<unsigned long long>(res.zmpCycles),
           std::isfinite(res.minZmpMargin) ? res.minZmpMargin : 0.0, res.plannedRatio, res.maxViolation, sc.vx, sc.vy,
           sc.omega, res.startStopDone, res.fallTime, res.frontOk ? "true" : "false", res.backOk ? "true" : "false",
-          res.frontTime, res.backTime, static_cast<unsigned long long>(ms.falls), naomo::motion::toString(ms.state),
-          jsonEscape(res.note).c_str());
+          res.frontTime, res.backTime, res.kickDone ? "true" : "false", res.kickTime,
+          res.kickZmpCycles ? static_cast<double>(res.kickZmpInside) / res.kickZmpCycles : -1.0,
+          static_cast<unsigned long long>(res.kickSingleCycles),
+          res.kickSingleCycles ? static_cast<double>(res.kickSingleInside) / res.kickSingleCycles : -1.0,
+          std::isfinite(res.kickMinMargin) ? res.kickMinMargin : 0.0, res.hasBall ? "true" : "false", res.ballSpeed,
+          res.ballDistance, res.ballDirection, static_cast<unsigned long long>(ms.falls),
+          naomo::motion::toString(ms.state), jsonEscape(res.note).c_str());
     } else {
       std::printf("%s on %s: %s, %s\n", scenario.c_str(), backend->describe().c_str(),
                   res.fell ? "FELL" : "did not fall", res.completed ? "completed" : "NOT completed");
@@ -520,11 +592,17 @@ int walkSim(int argc, char** argv) {
         std::printf("stand-up front: %s (%.2f s), back: %s (%.2f s)\n", res.frontOk ? "ok" : "FAILED", res.frontTime,
                     res.backOk ? "ok" : "FAILED", res.backTime);
       if (sc.cycles) std::printf("start-stop cycles: %d of %d\n", res.startStopDone, sc.cycles);
+      if (scenario == "kick")
+        std::printf("kick: %s in %.2f s, measured ZMP inside %.1f %% of %llu one-foot cycles; ball %.3f m/s, %.3f m\n",
+                    res.kickDone ? "done" : "NOT done", res.kickTime,
+                    res.kickSingleCycles ? 100.0 * res.kickSingleInside / res.kickSingleCycles : -1.0,
+                    static_cast<unsigned long long>(res.kickSingleCycles), res.ballSpeed, res.ballDistance);
     }
     return res.fell ? 3 : 0;
   });
 }
-NAOKIT_COMMAND({"walk-sim", "walk scenarios on a simulated robot (--backend mujoco|kinematic --scenario ...)",
+NAOKIT_COMMAND({"walk-sim",
+                "walk, getup and kick scenarios on a simulated robot (--backend mujoco|kinematic --scenario ...)",
                 walkSim});
 
 }  // namespace

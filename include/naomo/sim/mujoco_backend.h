@@ -63,6 +63,9 @@ struct SimTruth {
   bool leftFootContact = false, rightFootContact = false;
   bool otherContact = false;                     // anything but the soles touches the floor
   std::array<Eigen::Vector2d, 8> soleCorners{};  // left sole's four corners, then the right's (ground)
+  // The ball, when the model has one (a body "ball" with a free joint, e.g. mjcf/naoV40_ball.xml).
+  bool hasBall = false;
+  Eigen::Vector3d ballPos{0, 0, 0}, ballVel{0, 0, 0};  // centre (m), linear velocity (m/s)
 };
 
 class MuJoCoBackend : public dcm::JointBackend {
@@ -94,7 +97,7 @@ class MuJoCoBackend : public dcm::JointBackend {
   int maxCommandLimitViolationJoint() const { return maxViolationJoint_; }
   std::int64_t period_us() const { return opt_.period_us; }
   double physicsStep_s() const;
-  double totalMass() const;  // kg, every body of the model
+  double totalMass() const;  // kg, every body of the robot (a ball in the scene left out)
 
   // A neutral standing posture (knees bent, arms down), for reset and tests.
   static JointVector standPose();

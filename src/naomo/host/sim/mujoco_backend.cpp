@@ -46,6 +46,7 @@ struct MuJoCoBackend::Impl {
   std::array<double, kJointCount> kp{}, kv{}, stall{}, effort{};
   std::array<int, dcm::kFsrCount> fsr{};
   int accel = -1, gyro = -1, torso = -1, floor = -1, lsole = -1, rsole = -1;
+  int ball = -1, ballQpos = -1, ballDof = -1;  // the optional ball (body "ball" with a free joint)
   Eigen::Vector3d pushForce{0, 0, 0};
   double pushUntil = -1;
   double timeOffset = 0;  // d->time at the end of settling
@@ -116,6 +117,16 @@ MuJoCoBackend::MuJoCoBackend(MuJoCoOptions o) : opt_(std::move(o)), impl_(std::m
   impl_->floor = impl_->id(mjOBJ_GEOM, "floor", file, "geom");
   impl_->lsole = impl_->id(mjOBJ_GEOM, "L_sole", file, "geom");
   impl_->rsole = impl_->id(mjOBJ_GEOM, "R_sole", file, "geom");
+  // An optional ball (the scene files nao*_ball.xml): a body "ball" with a free joint. It is not part
+  // of the robot: placing, the contacts, the FSRs and the total mass leave it out.
+  impl_->ball = mj_name2id(m, mjOBJ_BODY, "ball");
+  if (impl_->ball >= 0) {
+    const int j = m->body_jntadr[impl_->ball];
+    if (m->body_jntnum[impl_->ball] != 1 || j < 0 || m->jnt_type[j] != mjJNT_FREE)
+      throw std::runtime_error(file + ": body 'ball' needs exactly one free joint");
+    impl_->ballQpos = m->jnt_qposadr[j];
+    impl_->ballDof = m->jnt_dofadr[j];
+  }
   reset(StartPose::Standing, standPose(), 1.0f);
 }
 
@@ -125,7 +136,8 @@ double MuJoCoBackend::physicsStep_s() const { return impl_->m->opt.timestep; }
 
 double MuJoCoBackend::totalMass() const {
   double sum = 0;
-  for (int b = 0; b < impl_->m->nbody; ++b) sum += impl_->m->body_mass[b];
+  for (int b = 0; b < impl_->m->nbody; ++b)
+    if (b != impl_->ball) sum += impl_->m->body_mass[b];
   return sum;
 }
 
@@ -180,7 +192,7 @@ void MuJoCoBackend::placeOnGround(StartPose pose) {
   double minZ = std::numeric_limits<double>::infinity();
   Eigen::Vector2d centre(0, 0);
   for (int g = 0; g < m->ngeom; ++g) {
-    if (g == impl_->floor) continue;
+    if (g == impl_->floor || (impl_->ball >= 0 && m->geom_bodyid[g] == impl_->ball)) continue;
     const double* p = d->geom_xpos + 3 * g;
     const double* x = d->geom_xmat + 9 * g;
     const double* s = m->geom_size + 3 * g;
@@ -355,6 +367,7 @@ void MuJoCoBackend::fsrForces(std::array<float, dcm::kFsrCount>& fsr) const {
   fsr.fill(0.0f);
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
+    if (con.geom1 != impl_->floor && con.geom2 != impl_->floor) continue;  // a ball under the foot: not the floor
     const int g = (con.geom1 == impl_->lsole || con.geom1 == impl_->rsole)   ? con.geom1
                   : (con.geom2 == impl_->lsole || con.geom2 == impl_->rsole) ? con.geom2
                                                                              : -1;
@@ -396,6 +409,7 @@ std::string MuJoCoBackend::floorContacts() const {
     const mjContact& con = d->contact[c];
     const int other = con.geom1 == impl_->floor ? con.geom2 : con.geom2 == impl_->floor ? con.geom1 : -1;
     if (other < 0 || std::find(seen.begin(), seen.end(), other) != seen.end()) continue;
+    if (impl_->ball >= 0 && m->geom_bodyid[other] == impl_->ball) continue;  // not the robot
     seen.push_back(other);
     const char* n = mj_id2name(m, mjOBJ_GEOM, other);
     if (!out.empty()) out += ' ';
@@ -425,7 +439,7 @@ SimTruth MuJoCoBackend::truth() const {
     int other = -1;
     if (con.geom1 == impl_->floor) other = con.geom2;
     if (con.geom2 == impl_->floor) other = con.geom1;
-    if (other < 0) continue;
+    if (other < 0 || (impl_->ball >= 0 && m->geom_bodyid[other] == impl_->ball)) continue;
     mjtNum f[6];
     mj_contactForce(m, d, c, f);
     const double fn = f[0] * std::fabs(con.frame[2]);  // normal force's vertical part
@@ -441,6 +455,11 @@ SimTruth MuJoCoBackend::truth() const {
       t.otherContact = true;
   }
   t.normalForce_N = fz;
+  if (impl_->ball >= 0) {
+    t.hasBall = true;
+    t.ballPos = Eigen::Vector3d(d->qpos[impl_->ballQpos], d->qpos[impl_->ballQpos + 1], d->qpos[impl_->ballQpos + 2]);
+    t.ballVel = Eigen::Vector3d(d->qvel[impl_->ballDof], d->qvel[impl_->ballDof + 1], d->qvel[impl_->ballDof + 2]);
+  }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   t.cop = fz > 1e-6 ? Eigen::Vector2d(mx / fz, my / fz) : Eigen::Vector2d(nan, nan);
   for (int side = 0; side < 2; ++side) {
