@@ -8,6 +8,10 @@ if(NAOKIT_SANITIZE)
   set(_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_compile_options(${_san})
   add_link_options(${_san})
+  # At -O0 the sanitized Eigen and pixel loops ran up to 26 times slower than at -O1 (the chessboard
+  # calibration test: 70.7 s against 2.7 s of CPU), and -O1 is what the AddressSanitizer documentation
+  # recommends; a Debug build keeps its assertions.
+  add_compile_options($<$<CONFIG:Debug>:-O1>)
 endif()
 
 # naokit_target(TARGET): applies the project's flags to one of its own targets.

@@ -57,14 +57,6 @@ void print(const char* what, const Agreement& a) {
   std::printf("  pooled %.1f %%\n", 100 * pooled(a));
 }
 
-bool fastBuild() {
-#if defined(__i386__) || defined(__SANITIZE_ADDRESS__)
-  return false;  // qemu and the sanitizers are many times slower: no timing assertions there
-#else
-  return true;
-#endif
-}
-
 }  // namespace
 
 TEST(ShippedLuts, CalibratedDefaultAgreesWithBHumansTable) {
@@ -110,22 +102,20 @@ TEST(FitOfBHumansTable, WeightedBoxesAgreeAndWhatTheyLose) {
   EXPECT_GE(pooled(agreeOnAll(shipped)), 0.90);
 }
 
-TEST(Calibration, FromOneFrameWithinOneSecond) {
+TEST(Calibration, FromOneFrameAgreesOnGreenAndWhite) {
   ASSERT_FALSE(frames().empty());
   const auto t0 = std::chrono::steady_clock::now();
   const CalibrationResult r = calibrate({frames()[0].view()});
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Printed only: the 1 s figure is measured by bench/naovi/color (BM_Recalibrate), not by a timed test.
   std::printf("calibration from one frame: %.3f s (%ld pixels)\n", s, r.pixels);
-  if (fastBuild()) {
-    EXPECT_LT(s, 1.0);
-  }
   Agreement a;
   accumulateAgreement(bhuman(), r.bits, frames()[0].view(), a);
   EXPECT_GE(a.recall(a.find("green")), 0.9);
   EXPECT_GE(a.recall(a.find("white")), 0.9);
 }
 
-TEST(Calibration, RecalibratesUnderChangedLightWithinOneSecond) {
+TEST(Calibration, RecalibratesUnderChangedLight) {
   ASSERT_FALSE(frames().empty());
   // "Changed light": frame 5 at 60 % brightness and 80 % saturation.
   const ImageView src = frames()[5].view();
@@ -142,10 +132,7 @@ TEST(Calibration, RecalibratesUnderChangedLightWithinOneSecond) {
   const auto t0 = std::chrono::steady_clock::now();
   const CalibrationResult r = calibrate({dark.view()}, {}, prev);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("recalibration from one darkened frame: %.3f s\n", s);
-  if (fastBuild()) {
-    EXPECT_LT(s, 1.0);
-  }
+  std::printf("recalibration from one darkened frame: %.3f s (printed only; see BM_Recalibrate)\n", s);
   // Truth for the dark frame: what the old LUT said about the original frame.
   const ClassImage truth = old.classify(src), before = old.classify(dark.view()), after = r.bits.classify(dark.view());
   long n = 0, okBefore = 0, okAfter = 0;
