@@ -18,8 +18,13 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
+// The replacement new above allocates with malloc, so free is the matching release; GCC's
+// -Wmismatched-new-delete (seen at -O1, once gtest's delete is inlined) only sees the names.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace naovi::scan {
 namespace {
