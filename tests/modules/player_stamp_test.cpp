@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "frame_blob.h"
+#include "module_test_util.h"
 #include "naokit/broker/broker.h"
 #include "naokit/broker/config.h"
 #include "naokit/log/writer.h"
@@ -26,25 +27,9 @@ namespace L = naokit::log;
 namespace M = naokit::modules;
 using naokit::Value;
 
-std::string uniq(const std::string& tag) {
-  static int n = 0;
-  return std::to_string(::getpid()) + "-" + tag + "-" + std::to_string(n++);
-}
-
-bool eventually(const std::function<bool()>& pred, double seconds = 30.0) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return pred();
-}
-
-std::int32_t getInt(naokit::Memory& m, const std::string& key) {
-  auto i = m.info(key);
-  if (!i || i->sequence == 0) return -1;
-  return m.getData(key).asInt();
-}
+using modtest::eventually;
+using modtest::getInt;
+using modtest::uniq;
 
 naokit::Broker::Options quiet() {
   naokit::Broker::Options o;

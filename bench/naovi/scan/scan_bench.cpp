@@ -18,36 +18,14 @@
 #include "naovi/color/lut.h"
 #include "naovi/render/renderer.h"
 #include "naovi/scan/scanlines.h"
+#include "scene.h"
 
 namespace {
 
 using namespace naovi;
 
-struct Fixture {
-  geometry::CameraModel camera;
-  Image image;
-  render::Truth truth;
-  color::BitLut lut;
-  Fixture()
-      : camera(geometry::Intrinsics::naoV3(320, 240), geometry::cameraPose(Eigen::Vector3d(0.05, 0, 0.5), 0.05, 0.22)) {
-    render::Scene s;
-    s.observer = Eigen::Vector3d(0.8, 0.2, 0.0);
-    s.ball = Eigen::Vector2d(1.9, 0.1);
-    s.robots.push_back({Eigen::Vector2d(2.4, -0.5), render::RobotBlue});
-    s.effects.noiseSigma = 2;
-    s.effects.blurPasses = 1;
-    render::renderScene(s, camera, image, truth);
-    // Boxes around the renderer's class colours (a stand-in for a calibrated LUT: same table size,
-    // same cost per pixel).
-    lut.setBox(lut.findClass("green"), 40, 160, 80, 120, 65, 105);
-    lut.setBox(lut.findClass("white"), 170, 255, 110, 150, 105, 150);
-    lut.setBox(lut.findClass("orange"), 60, 220, 0, 80, 170, 255);
-    lut.setBox(lut.findClass("yellow"), 140, 255, 0, 60, 120, 180);
-    lut.setBox(lut.findClass("blue"), 40, 130, 170, 230, 70, 115);
-    lut.setBox(lut.findClass("red"), 40, 130, 90, 120, 190, 240);
-    lut.setBox(lut.findClass("robotblue"), 30, 100, 160, 200, 95, 125);
-  }
-};
+// The same rendered frame and LUT boxes as the callgrind driver (scan_ipp.cpp).
+using Fixture = benchscene::Scene;
 Fixture& fx() {
   static Fixture f;
   return f;
