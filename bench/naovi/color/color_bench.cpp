@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "naovi/color/calibrate.h"
@@ -129,6 +130,39 @@ void BM_YuvToRgbFrame(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * 320 * 240);
 }
 BENCHMARK(BM_YuvToRgbFrame);
+
+// Baselines for the frame conversion: the per-pixel formula (yuvToRgb, what toRgb computed before
+// its MMX path) and OpenCV's cvtColor (other coefficients and rounding; single-threaded, as on the
+// Geode, whose i386 OpenCV has no thread pool that works without SSE).
+void BM_YuvToRgbPerPixel(benchmark::State& st) {
+  std::vector<std::uint8_t> out(320 * 240 * 3);
+  const ImageView v = frame().view();
+  for (auto _ : st) {
+    for (int r = 0; r < 240; ++r) {
+      const std::uint8_t* p = v.row(r);
+      std::uint8_t* o = out.data() + r * 320 * 3;
+      for (int x = 0; x < 320; x += 2, p += 4, o += 6) {
+        const Rgb a = yuvToRgb(p[0], p[1], p[3]), b = yuvToRgb(p[2], p[1], p[3]);
+        o[0] = a.r, o[1] = a.g, o[2] = a.b, o[3] = b.r, o[4] = b.g, o[5] = b.b;
+      }
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.SetItemsProcessed(st.iterations() * 320 * 240);
+}
+BENCHMARK(BM_YuvToRgbPerPixel);
+
+void BM_YuvToRgbOpenCv(benchmark::State& st) {
+  cv::setNumThreads(0);
+  const cv::Mat in(240, 320, CV_8UC2, const_cast<std::uint8_t*>(frame().view().data));
+  cv::Mat out(240, 320, CV_8UC3);
+  for (auto _ : st) {
+    cv::cvtColor(in, out, cv::COLOR_YUV2RGB_YUYV);
+    benchmark::DoNotOptimize(out.data);
+  }
+  st.SetItemsProcessed(st.iterations() * 320 * 240);
+}
+BENCHMARK(BM_YuvToRgbOpenCv);
 
 void BM_YuvToHslFrame(benchmark::State& st) {
   std::vector<std::uint8_t> out(320 * 240 * 3);

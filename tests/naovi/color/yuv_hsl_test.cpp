@@ -119,3 +119,55 @@ TEST(WholeFrame, EqualsPerPixelInBothFormats) {
     EXPECT_THROW(toHsl(bad, hsl.data(), 100), std::invalid_argument);
   }
 }
+
+// toRgb's frame path (MMX where the compiler offers it) against the per-pixel formula for every
+// chroma pair: row = V, macropixel = U, with luma at the extremes and in between.
+TEST(WholeFrame, RgbEqualsPerPixelForEveryChromaPair) {
+  for (PixelFormat f : {PixelFormat::YUYV, PixelFormat::UYVY})
+    for (int pass = 0; pass < 3; ++pass) {
+      Image img(512, 256, f);
+      const int oy = f == PixelFormat::YUYV ? 0 : 1, ou = f == PixelFormat::YUYV ? 1 : 0;
+      for (int v = 0; v < 256; ++v)
+        for (int u = 0; u < 256; ++u) {
+          std::uint8_t* p = img.data() + v * img.view().stride + 4 * u;
+          p[ou] = static_cast<std::uint8_t>(u);
+          p[ou + 2] = static_cast<std::uint8_t>(v);
+          p[oy] = pass == 0 ? 0 : pass == 1 ? 255 : static_cast<std::uint8_t>(u * 7 + v * 13);
+          p[oy + 2] = pass == 0 ? 255 : pass == 1 ? 0 : static_cast<std::uint8_t>(u * 11 + v * 3 + 128);
+        }
+      const ImageView view = img.view();
+      std::vector<std::uint8_t> rgb(512 * 3 * 256);
+      toRgb(view, rgb.data(), 512 * 3);
+      for (int r = 0; r < 256; ++r)
+        for (int x = 0; x < 512; ++x) {
+          const Rgb c = yuvToRgb(view.y(x, r), view.cb(x, r), view.cr(x, r));
+          const std::uint8_t* p = rgb.data() + (r * 512 + x) * 3;
+          ASSERT_TRUE(p[0] == c.r && p[1] == c.g && p[2] == c.b)
+              << "pixel " << x << "," << r << " pass " << pass << ": " << int(p[0]) << " " << int(p[1]) << " "
+              << int(p[2]) << " against " << int(c.r) << " " << int(c.g) << " " << int(c.b);
+        }
+    }
+}
+
+// Every width's last pixels are written, and nothing past the row (the buffers are exactly
+// 3 x width x height bytes, so AddressSanitizer sees an overrun; the guard rows check it without).
+TEST(WholeFrame, RgbWritesEveryPixelOfEveryWidthAndNothingMore) {
+  for (int w : {2, 4, 6, 8, 10, 12, 14, 320}) {
+    Image img(w, 3);
+    for (std::size_t i = 0; i < img.byteSize(); ++i) img.data()[i] = static_cast<std::uint8_t>(i * 29 + 5);
+    const ImageView view = img.view();
+    const std::ptrdiff_t stride = 3 * w + 5;  // 5 guard bytes after each row
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(stride) * 2 + 3 * w, 0xa5);
+    toRgb(view, rgb.data(), stride);
+    for (int r = 0; r < 3; ++r) {
+      for (int x = 0; x < w; ++x) {
+        const Rgb c = yuvToRgb(view.y(x, r), view.cb(x, r), view.cr(x, r));
+        const std::uint8_t* p = rgb.data() + r * stride + 3 * x;
+        ASSERT_TRUE(p[0] == c.r && p[1] == c.g && p[2] == c.b) << "width " << w << " pixel " << x << "," << r;
+      }
+      if (r < 2) {
+        for (int k = 0; k < 5; ++k) ASSERT_EQ(rgb[r * stride + 3 * w + k], 0xa5) << "width " << w << " row " << r;
+      }
+    }
+  }
+}
