@@ -36,6 +36,14 @@
 //      luma; without it (the white ball) the region before the opening must be compact too (a painted
 //      mark with lines attached is round only after it). A region touching the image border may be a
 //      cut ball: its aspect is not checked.
+//   6. with `darkPatches`, also candidates from the modern ball's black patches (src/naovi/detect/
+//      any_ball_patches.h): dark blobs (below 0.75 of the local field luma) ringed by white (above 1.35
+//      of it), grouped (a patch's equivalent radius is about 0.3 of the ball's), and a circle fitted to
+//      the points where rays from the group's centre reach the field (at least a third of 24 rays,
+//      spanning more than half a turn, RMS within 8 % of the radius), with at least two patches and the
+//      pattern inside the circle. They reach balls that are one region with a robot or cut and merged;
+//      they score half a region's score, and a region confirmed by such a ring gets the ring's score
+//      added.
 // Size for the row: with a camera in the context, the radius must lie within a factor `sizeTolerance`
 // of the radius a 0.10 m ball has at that image point (pinhole model); without one (the labelled modern
 // images have no camera pose), the field boundary bounds the horizon from below (the horizon lies above

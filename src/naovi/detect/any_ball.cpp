@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "any_ball_patches.h"
 #include "naovi/detect/ball.h"
 
 namespace naovi::detect {
@@ -31,6 +32,8 @@ struct AnyBallDetector::Work {
   std::vector<Peak> peaks;
   std::vector<std::vector<cv::Point>> contours;
   std::vector<int> hist;
+  anyball::PatchScratch patch;
+  std::vector<anyball::PatchBall> patchBalls;
 };
 
 AnyBallDetector::AnyBallDetector(const AnyBallConfig& cfg) : cfg_(cfg), work_(new Work) {
@@ -455,10 +458,59 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     else if (cfg_.darkPatches && (c.dark < cfg_.minDarkShare || c.dark > cfg_.maxDarkShare ||
                                   c.bright < cfg_.minBrightShare || bright90 <= fieldY))
       c.rejected = "no black-and-white pattern";
-    if (!c.rejected)
-      c.score =
-          std::min(1.0, c.circularity) * std::min(1.0, c.density / 0.785) * c.fieldAround / std::max(1.0, c.aspect);
+    if (!c.rejected)  // a cut ball's aspect is that of its visible part
+      c.score = std::min(1.0, c.circularity) * std::min(1.0, c.density / 0.785) * c.fieldAround /
+                (c.cut ? 1.0 : std::max(1.0, c.aspect));
     classified.push_back(c);
+  }
+  // 6. The modern ball's black patches and the ring around them (any_ball_patches.h): balls the
+  // regions cannot isolate. Scored below the regions (half), so that they add balls rather than
+  // replace them.
+  if (cfg_.darkPatches) {
+    w.patchBalls.clear();
+    anyball::PatchConfig pc;
+    pc.maxBallRadius = std::sqrt(cfg_.maxAreaFraction * W * H / kPi);
+    anyball::findPatchBalls(w.y, w.green, w.envelope, fieldY, pc, w.patch, w.patchBalls);
+    for (const anyball::PatchBall& b : w.patchBalls) {
+      AnyBallCandidate c;
+      c.u = (b.x + 0.5) * su;
+      c.v = (b.y + 0.5) * sv;
+      c.radius = b.r * su;
+      c.discRadius = b.r;
+      c.x0 = static_cast<int>(b.x - b.r);
+      c.y0 = static_cast<int>(b.y - b.r);
+      c.x1 = static_cast<int>(b.x + b.r);
+      c.y1 = static_cast<int>(b.y + b.r);
+      c.area = kPi * b.r * b.r;
+      c.aspect = 1;
+      c.circularity = b.r > 0 ? 1 - b.rms / b.r : 0;
+      c.density = 1 - b.fieldInside;
+      c.fieldAround = static_cast<double>(b.points) / std::max(1, b.rays);
+      c.dark = b.dark;
+      c.bright = b.bright;
+      c.rejected = b.rejected;
+      if (!c.rejected) c.rejected = sizeCheck(c);
+      if (!c.rejected) c.score = 0.5 * c.circularity * c.fieldAround;
+      classified.push_back(c);
+    }
+  }
+  // Two independent pieces of evidence for one ball: a region confirmed by a ring around black
+  // patches (centres within half the radius, radii within a factor 1.5) adds the ring's score.
+  if (cfg_.darkPatches) {
+    const std::size_t nRegions = classified.size() - w.patchBalls.size();
+    for (std::size_t i = 0; i < nRegions; ++i) {
+      AnyBallCandidate& c = classified[i];
+      if (c.rejected) continue;
+      double extra = 0;
+      for (std::size_t j = nRegions; j < classified.size(); ++j) {
+        const AnyBallCandidate& p = classified[j];
+        if (p.rejected || std::hypot(p.u - c.u, (p.v - c.v) * aspect) > 0.5 * c.radius || p.radius > 1.5 * c.radius ||
+            c.radius > 1.5 * p.radius)
+          continue;
+        extra = std::max(extra, p.score);
+      }
+      c.score += extra;
+    }
   }
   // Accepted regions, best first, none overlapping a better one.
   std::vector<const AnyBallCandidate*> acc;

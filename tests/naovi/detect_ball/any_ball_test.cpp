@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -68,15 +70,18 @@ TEST(AnyBall, ModernBlackAndWhiteBall) {
   const auto s = modernScores();
   EXPECT_EQ(s[2].tp + s[2].fn, 42);
   // The target is recall 0.7 and precision 0.8; this version reaches the precision but NOT the
-  // recall (measured on all 36: recall 0.52, precision 0.81; development half 0.62 / 0.93, held-out
-  // half 0.43 / 0.69; docs/detection.md). The bounds below guard against regressions of what exists
-  // (the version before measured recall 0.31, precision 0.72 on all 36).
-  EXPECT_GE(s[2].recall(), 0.45);
-  EXPECT_GE(s[2].precision(), 0.75);
+  // recall (measured on all 36: recall 0.548, precision 0.852, 23 of 42 found, 4 false; development
+  // half 0.667 / 1.000, held-out half 0.429 / 0.692; docs/detection.md). The bounds below guard
+  // against regressions (recall at least that of the version before; the versions before measured recall 0.31,
+  // precision 0.72, then 0.524 / 0.815 on all 36). One label file (eliza_kickoff_not_facing_natural_light_242_upper)
+  // has three robots as class 0 and its ball as class 1: those three "balls" cannot be found.
+  EXPECT_GE(s[2].recall(), 0.52);
+  EXPECT_GE(s[2].precision(), 0.8);
   EXPECT_GE(s[1].recall(), 0.35) << "held-out half";
 }
 
-// The target: NOT MET (recall about 0.52), so disabled; run with --gtest_also_run_disabled_tests.
+// The target: NOT MET (measured recall 0.548, precision 0.852 on all 36), so disabled; run
+// with --gtest_also_run_disabled_tests.
 TEST(AnyBall, DISABLED_ModernRecallAtLeast70PercentPrecisionAtLeast80Percent) {
   const auto s = modernScores();
   EXPECT_GE(s[2].recall(), 0.7);
@@ -111,6 +116,66 @@ TEST(AnyBall, WhiteBallOnARenderedFieldAndLinesAreNotBalls) {
   const auto g = balltest::render(s, balltest::camera(0, 0.35));
   Percepts q;
   EXPECT_FALSE(det.detect(g.image.view(), nullptr, q));
+}
+
+// A synthetic black-and-white ball (radius 30 px, a central black patch of 0.3 of its radius and five
+// smaller ones around it) on a green field, touching a white block with a dark joint (a robot's leg)
+// on its right: one region with the block, found from its black patches and the ring around them.
+// Without the ball, the block and its joint give no ball.
+Image syntheticFrame(bool withBall) {
+  Image img(640, 480);
+  constexpr double cx = 300, cy = 300, R = 30;
+  std::uint32_t seed = 12345;
+  for (int v = 0; v < 480; ++v) {
+    std::uint8_t* row = img.row(v);
+    for (int u = 0; u < 640; u += 2) {
+      double y[2];
+      for (int k = 0; k < 2; ++k) {
+        seed = seed * 1664525u + 1013904223u;
+        const double x = u + k;
+        y[k] = 100 + static_cast<int>((seed >> 24) % 9) - 4;  // the carpet, +-4 code values
+        int cb = 110, cr = 110;
+        const bool block = x >= 330 && x < 400 && v >= 150 && v < 340;
+        if (block) {
+          y[k] = 210;
+          if (std::hypot(x - 365, v - 200.0) < 10) y[k] = 40;  // a dark joint inside white plastic
+        }
+        const double d = std::hypot(x - cx, v - cy);
+        if (withBall && d < R) {
+          y[k] = 200;
+          bool patch = d < 0.3 * R;
+          for (int i = 0; i < 5; ++i) {
+            const double a = 2 * 3.14159265358979 * i / 5 + 0.3;
+            patch = patch || std::hypot(x - (cx + 0.72 * R * std::cos(a)), v - (cy + 0.72 * R * std::sin(a))) < 0.2 * R;
+          }
+          if (patch) y[k] = 35;
+        }
+        if (block || (withBall && d < R)) cb = cr = 128;
+        if (k == 0) {
+          row[2 * u + 1] = static_cast<std::uint8_t>(cb);
+          row[2 * u + 3] = static_cast<std::uint8_t>(cr);
+        }
+      }
+      row[2 * u] = static_cast<std::uint8_t>(y[0]);
+      row[2 * u + 2] = static_cast<std::uint8_t>(y[1]);
+    }
+  }
+  return img;
+}
+
+TEST(AnyBall, BlackAndWhiteBallTouchingAWhiteBlock) {
+  AnyBallConfig cfg;
+  cfg.darkPatches = true;
+  AnyBallDetector det(cfg);
+  Percepts p;
+  const Image with = syntheticFrame(true);
+  ASSERT_TRUE(det.detect(with.view(), nullptr, p)) << (det.status() ? det.status() : "");
+  EXPECT_NEAR(p.ball->u, 300, 0.2 * 30);
+  EXPECT_NEAR(p.ball->v, 300, 0.2 * 30);
+  EXPECT_NEAR(p.ball->radius, 30, 0.25 * 30);
+  const Image without = syntheticFrame(false);
+  Percepts q;
+  EXPECT_FALSE(det.detect(without.view(), nullptr, q)) << "at " << q.ball->u << ", " << q.ball->v;
 }
 
 TEST(AnyBall, NoFieldNoBall) {

@@ -1,0 +1,238 @@
+#include "any_ball_patches.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace naovi::detect::anyball {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+struct Patch {
+  double x, y, p;  // centroid, equivalent radius
+  int area;
+  bool used;
+};
+
+// Algebraic (Kasa) circle fit to pts; false when degenerate.
+bool fitCircle(const std::vector<cv::Point2d>& pts, double& cx, double& cy, double& r) {
+  if (pts.size() < 3) return false;
+  double mx = 0, my = 0;
+  for (const auto& p : pts) {
+    mx += p.x;
+    my += p.y;
+  }
+  mx /= pts.size();
+  my /= pts.size();
+  double suu = 0, svv = 0, suv = 0, suuu = 0, svvv = 0, suvv = 0, svuu = 0;
+  for (const auto& p : pts) {
+    const double u = p.x - mx, v = p.y - my;
+    suu += u * u;
+    svv += v * v;
+    suv += u * v;
+    suuu += u * u * u;
+    svvv += v * v * v;
+    suvv += u * v * v;
+    svuu += v * u * u;
+  }
+  const double det = suu * svv - suv * suv;
+  if (std::abs(det) < 1e-9) return false;
+  const double bu = 0.5 * (suuu + suvv), bv = 0.5 * (svvv + svuu);
+  const double uc = (bu * svv - bv * suv) / det, vc = (bv * suu - bu * suv) / det;
+  cx = uc + mx;
+  cy = vc + my;
+  r = std::sqrt(uc * uc + vc * vc + (suu + svv) / pts.size());
+  return std::isfinite(r);
+}
+}  // namespace
+
+void findPatchBalls(const cv::Mat& y, const cv::Mat& green, const std::vector<int>& envelope, double fieldY,
+                    const PatchConfig& cfg, PatchScratch& s, std::vector<PatchBall>& out) {
+  const int W = y.cols, H = y.rows;
+  // The field's luma per cell of 32 x 32 pixels (vignetting and shade change it over the image):
+  // the mean over the cell's field pixels, the frame's mean where a cell has few of them.
+  constexpr int kCell = 32;
+  const int CW = (W + kCell - 1) / kCell, CH = (H + kCell - 1) / kCell;
+  s.cellY.assign(static_cast<std::size_t>(CW) * CH, 0);
+  s.cellN.assign(static_cast<std::size_t>(CW) * CH, 0);
+  for (int r = 0; r < H; ++r) {
+    const std::uint8_t* py = y.ptr<std::uint8_t>(r);
+    const std::uint8_t* pg = green.ptr<std::uint8_t>(r);
+    for (int c = 0; c < W; ++c)
+      if (pg[c]) {
+        const std::size_t i = static_cast<std::size_t>(r / kCell) * CW + c / kCell;
+        s.cellY[i] += py[c];
+        ++s.cellN[i];
+      }
+  }
+  for (std::size_t i = 0; i < s.cellY.size(); ++i)
+    s.cellY[i] = s.cellN[i] >= kCell * kCell / 8 ? s.cellY[i] / s.cellN[i] : fieldY;
+  auto fieldAt = [&](int c, int r) { return s.cellY[static_cast<std::size_t>(r / kCell) * CW + c / kCell]; };
+  // Field: the field's colour and within `fieldLuma` of the local field luma (the ball's white may
+  // fall into the colour class when the ball is in shade, never into the local field luma).
+  auto isField = [&](int c, int r) {
+    return green.at<std::uint8_t>(r, c) &&
+           std::abs(y.at<std::uint8_t>(r, c) - fieldAt(c, r)) <= cfg.fieldLuma * fieldAt(c, r);
+  };
+  auto brightT = [&](int c, int r) { return std::min(cfg.brightOfField * fieldAt(c, r), 0.5 * (fieldAt(c, r) + 255)); };
+  s.dark.create(H, W, CV_8U);
+  for (int r = 0; r < H; ++r) {
+    const std::uint8_t* py = y.ptr<std::uint8_t>(r);
+    std::uint8_t* pd = s.dark.ptr<std::uint8_t>(r);
+    for (int c = 0; c < W; ++c)
+      pd[c] = r >= envelope[static_cast<std::size_t>(c)] && py[c] < cfg.darkOfField * fieldAt(c, r) ? 255 : 0;
+  }
+  const int n = cv::connectedComponentsWithStats(s.dark, s.labels, s.stats, s.centroids, 8, CV_32S);
+  const double maxP = cfg.patchOfBall * cfg.maxBallRadius;
+  std::vector<Patch> patches;
+  for (int k = 1; k < n; ++k) {
+    const int area = s.stats.at<int>(k, cv::CC_STAT_AREA);
+    const int bx = s.stats.at<int>(k, cv::CC_STAT_LEFT), by = s.stats.at<int>(k, cv::CC_STAT_TOP);
+    const int bw = s.stats.at<int>(k, cv::CC_STAT_WIDTH), bh = s.stats.at<int>(k, cv::CC_STAT_HEIGHT);
+    if (area < 3 || area > kPi * maxP * maxP) continue;
+    if (std::max(bw, bh) > 3 * std::min(bw, bh) || area < 0.4 * bw * bh) continue;  // a patch is compact
+    // The band around the patch: mostly the ball's white, hardly any field.
+    const double p = std::sqrt(area / kPi);
+    // (beyond a gap of a third of the patch's radius: the blurred edge between black and white)
+    const int gap = std::max(1, static_cast<int>(std::lround(0.3 * p)));
+    const int g = gap + std::max(2, static_cast<int>(std::lround(0.6 * p)));
+    const int x0 = std::max(0, bx - g), y0 = std::max(0, by - g), x1 = std::min(W - 1, bx + bw - 1 + g),
+              y1 = std::min(H - 1, by + bh - 1 + g);
+    long band = 0, bright = 0, field = 0;
+    for (int r = y0; r <= y1; ++r) {
+      const int* pl = s.labels.ptr<int>(r);
+      const std::uint8_t* py = y.ptr<std::uint8_t>(r);
+      const std::uint8_t* pg = green.ptr<std::uint8_t>(r);
+      for (int c = x0; c <= x1; ++c) {
+        if (pl[c] == k) continue;
+        // Within g of the patch's box (Chebyshev, cheap): the band.
+        const int dx = c < bx ? bx - c : (c >= bx + bw ? c - (bx + bw - 1) : 0);
+        const int dy = r < by ? by - r : (r >= by + bh ? r - (by + bh - 1) : 0);
+        if (std::max(dx, dy) > g || std::max(dx, dy) <= gap) continue;
+        ++band;
+        bright += py[c] > brightT(c, r);
+        field += pg[c] && std::abs(py[c] - fieldAt(c, r)) <= cfg.fieldLuma * fieldAt(c, r);
+      }
+    }
+    if (band == 0 || bright < 0.4 * band || field > 0.25 * band) continue;
+    patches.push_back({s.centroids.at<double>(k, 0), s.centroids.at<double>(k, 1), p, area, false});
+  }
+  std::stable_sort(patches.begin(), patches.end(), [](const Patch& a, const Patch& b) { return a.area > b.area; });
+  int seeds = 0;
+  std::vector<cv::Point2d> pts;
+  std::vector<double> angles;
+  for (Patch& seed : patches) {
+    if (seed.used) continue;
+    if (++seeds > cfg.maxSeeds) break;
+    const double R0 = seed.p / cfg.patchOfBall;
+    PatchBall b;
+    double sx = 0, sy = 0, sw = 0;
+    for (Patch& q : patches) {
+      if (q.used || std::hypot(q.x - seed.x, q.y - seed.y) > R0) continue;
+      q.used = true;
+      ++b.patches;
+      sx += q.area * q.x;
+      sy += q.area * q.y;
+      sw += q.area;
+    }
+    const double cx0 = sx / sw, cy0 = sy / sw;
+    // The ring test: rays to the field.
+    pts.clear();
+    angles.clear();
+    b.rays = cfg.rays;
+    const double tMax = 3 * R0 + 2;
+    for (int i = 0; i < cfg.rays; ++i) {
+      const double a = 2 * kPi * i / cfg.rays, dx = std::cos(a), dy = std::sin(a);
+      int run = 0;
+      for (double t = 1; t <= tMax; t += 1) {
+        const int xx = static_cast<int>(std::lround(cx0 + t * dx)), yy = static_cast<int>(std::lround(cy0 + t * dy));
+        if (xx < 0 || yy < 0 || xx >= W || yy >= H) break;
+        if (isField(xx, yy)) {
+          if (++run == 2) {
+            pts.emplace_back(cx0 + (t - 1.5) * dx, cy0 + (t - 1.5) * dy);
+            angles.push_back(a);
+            break;
+          }
+        } else {
+          run = 0;
+        }
+      }
+    }
+    double cx = 0, cy = 0, r = 0;
+    bool ok = fitCircle(pts, cx, cy, r);
+    const std::size_t found = pts.size();
+    while (ok && static_cast<int>(pts.size()) * 3 >= cfg.rays && (found - pts.size()) * 4 < found) {
+      std::size_t worst = 0;
+      double wd = -1;
+      for (std::size_t j = 0; j < pts.size(); ++j) {
+        const double d = std::abs(std::hypot(pts[j].x - cx, pts[j].y - cy) - r);
+        if (d > wd) {
+          wd = d;
+          worst = j;
+        }
+      }
+      if (wd <= std::max(1.5, 0.12 * r)) break;
+      pts.erase(pts.begin() + static_cast<std::ptrdiff_t>(worst));
+      angles.erase(angles.begin() + static_cast<std::ptrdiff_t>(worst));
+      ok = fitCircle(pts, cx, cy, r);
+    }
+    b.points = static_cast<int>(pts.size());
+    b.x = ok ? cx : cx0;
+    b.y = ok ? cy : cy0;
+    b.r = ok ? r : R0;
+    if (b.patches < cfg.minPatches) {
+      b.rejected = "patches: a single dark patch (a robot's joint?)";
+      out.push_back(b);
+      continue;
+    }
+    if (!ok || b.points * 3 < cfg.rays) {
+      b.rejected = "patches: too few ring points";
+      out.push_back(b);
+      continue;
+    }
+    double ss = 0;
+    for (const auto& p : pts) {
+      const double d = std::hypot(p.x - cx, p.y - cy) - r;
+      ss += d * d;
+    }
+    b.rms = std::sqrt(ss / pts.size());
+    std::sort(angles.begin(), angles.end());
+    double gap = 2 * kPi - (angles.back() - angles.front());
+    for (std::size_t j = 1; j < angles.size(); ++j) gap = std::max(gap, angles[j] - angles[j - 1]);
+    if (gap > kPi) {
+      b.rejected = "patches: ring points on less than half a turn";
+    } else if (b.rms > std::max(1.0, 0.08 * r)) {
+      b.rejected = "patches: ring not round";
+    } else if (r < 0.4 * R0 || r > 3 * R0) {
+      b.rejected = "patches: ring radius does not fit the patch size";
+    } else {
+      // Inside the disc.
+      long in = 0, field = 0, dark = 0, bright = 0;
+      const int r0 = std::max(0, static_cast<int>(cy - r)), r1 = std::min(H - 1, static_cast<int>(cy + r));
+      for (int yy = r0; yy <= r1; ++yy) {
+        const double h = std::sqrt(std::max(0.0, r * r - (yy - cy) * (yy - cy)));
+        const int c0 = std::max(0, static_cast<int>(std::ceil(cx - h))), c1 = std::min(W - 1, static_cast<int>(cx + h));
+        const std::uint8_t* py = y.ptr<std::uint8_t>(yy);
+        const std::uint8_t* pg = green.ptr<std::uint8_t>(yy);
+        for (int c = c0; c <= c1; ++c) {
+          ++in;
+          field += pg[c] && std::abs(py[c] - fieldAt(c, yy)) <= cfg.fieldLuma * fieldAt(c, yy);
+          dark += py[c] < cfg.darkOfField * fieldAt(c, yy);
+          bright += py[c] > brightT(c, yy);
+        }
+      }
+      b.fieldInside = in ? static_cast<double>(field) / in : 1;
+      b.dark = in ? static_cast<double>(dark) / in : 0;
+      b.bright = in ? static_cast<double>(bright) / in : 0;
+      if (b.fieldInside > 0.25)
+        b.rejected = "patches: field colour inside the ring";
+      else if (b.dark < 0.04 || b.dark > 0.6 || b.bright < 0.2)
+        b.rejected = "patches: no black-and-white pattern in the ring";
+    }
+    out.push_back(b);
+  }
+}
+
+}  // namespace naovi::detect::anyball
