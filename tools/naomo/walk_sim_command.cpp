@@ -2,6 +2,8 @@
 //   [--distance M] [--speed V] [--turn-rate W] [--radius R] [--cycles N] [--push-force N]
 //   [--cycle-ms 20] [--model V40] [--mjcf FILE] [--plot FILE.png] [--json] [--trace]
 // (--torque-scale K: the servos' torque limits times K, for sensitivity studies only.)
+// (--peak-budget S: each motor's thermal budget at its peak torque, s; 0 = rated torque only.)
+// (getup, MuJoCo: --start-yaw/--start-roll/--start-pitch RAD turn both lying start poses.)
 // (--trace: every state change of the controller on stderr.) Exit code 3 when the robot fell.
 // Runs NaoMo's MotionController (the walk, the automaton, the safety layer) against a simulated robot
 // through the JointBackend interface, exactly as on the robot, and measures what happened. With MuJoCo
@@ -277,8 +279,9 @@ bool settleStanding(Runner& r, double maxS, bool walking) {
 int walkSim(int argc, char** argv) {
   return naomo_tool::guarded("walk-sim", [&] {
     naomo_tool::Args a(argc, argv, {"json", "trace"});
-    a.only({"backend", "scenario", "distance", "speed", "turn-rate", "radius", "cycles", "push-force", "cycle-ms",
-            "model", "model-file", "model-dir", "mjcf", "plot", "json", "max-time", "trace", "torque-scale"});
+    a.only({"backend",  "scenario",     "distance",    "speed",     "turn-rate",  "radius",     "cycles", "push-force",
+            "cycle-ms", "model",        "model-file",  "model-dir", "mjcf",       "plot",       "json",   "max-time",
+            "trace",    "torque-scale", "peak-budget", "start-yaw", "start-roll", "start-pitch"});
     const std::string backendName = a.get("backend", "mujoco");
     const std::string scenario = a.require("scenario");
     auto num = [&](const char* k, double def) {
@@ -330,10 +333,12 @@ int walkSim(int argc, char** argv) {
                         : naomo_tool::modelDir(a) + "/mjcf/nao" + model + (scenario == "kick" ? "_ball" : "") + ".xml";
       o.period_us = cycleMs * 1000;
       o.torqueScale = num("torque-scale", 1.0);
+      o.peakBudget_s = num("peak-budget", o.peakBudget_s);
       auto s = std::make_unique<naomo::sim::MuJoCoBackend>(o);
       sim = s.get();
       if (scenario == "getup")
-        s->reset(naomo::sim::StartPose::LyingFront, naomo::sim::MuJoCoBackend::lyingPose(), 0.1f);
+        s->reset(naomo::sim::StartPose::LyingFront, naomo::sim::MuJoCoBackend::lyingPose(), 0.1f, num("start-yaw", 0.0),
+                 num("start-roll", 0.0), num("start-pitch", 0.0));
       else
         s->reset(naomo::sim::StartPose::Standing, stand, 1.0f);
       backend = std::move(s);
@@ -371,7 +376,8 @@ int walkSim(int argc, char** argv) {
         auto* ks = dynamic_cast<naomo::dcm::KinematicSim*>(backend.get());
 #ifdef NAOMO_HAVE_MUJOCO
         if (side == 1 && sim)
-          sim->reset(naomo::sim::StartPose::LyingBack, naomo::sim::MuJoCoBackend::lyingPose(), 0.1f);
+          sim->reset(naomo::sim::StartPose::LyingBack, naomo::sim::MuJoCoBackend::lyingPose(), 0.1f,
+                     num("start-yaw", 0.0), num("start-roll", 0.0), num("start-pitch", 0.0));
 #endif
         if (side == 1) r.restartController();
         if (ks) ks->setTorsoAngles(0.0f, side == 0 ? 1.5f : -1.5f);

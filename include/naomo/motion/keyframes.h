@@ -1,7 +1,8 @@
 // Key-frame motions: joint-space poses reached one after the other with smooth (cubic ease) interpolation,
 // each with its duration and stiffness. The stand-up motions from lying on the front and on the back are
-// defined here (src/naomo/motion/keyframes.cpp); the last frame of each is the walk's stand pose
-// family (knees bent, arms down). Every frame lies inside the joint limits (tested).
+// defined here (src/naomo/motion/keyframes.cpp, after B-Human's published get-up motions); the last
+// frame of each is the walk's stand pose family (knees bent, arms down). Every frame lies inside the
+// joint limits (tested). In MuJoCo both stand up at the 20 ms cycle (docs/simulation.md).
 #pragma once
 
 #include <string>

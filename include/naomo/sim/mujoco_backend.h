@@ -15,7 +15,9 @@
 //   sim.cycle(s, 0);
 //
 // Servos (docs/simulation.md): a DC motor model per joint, torque = clip(kp e, +-stall) - b w clipped
-// to +-stiffness * rated torque; stiffness below 0.01 switches the motor off. RHipYawPitch follows
+// to +-stiffness * limit; the limit is the motor's peak (stall torque x reduction) while a per-joint
+// thermal budget (an I^2 t integrator) lasts, and falls back to the rated torque (the URDF effort)
+// when it is spent; stiffness below 0.01 switches the motor off. RHipYawPitch follows
 // LHipYawPitch (one motor): its own commands are ignored. Targets are clamped to the joint's range
 // (the motor board does the same); how far the commands went outside the range is recorded.
 // Sensors: joint encoders, accelerometer and gyro at the inertial board (torso frame), torso roll and
@@ -38,9 +40,16 @@ struct MuJoCoOptions {
   std::int64_t period_us = 20000;  // one cycle; a whole number of physics steps (1 ms each)
   std::int64_t start_us = 0;       // the clock at reset
   double settle_s = 0.5;           // reset lets the robot settle this long (clock not advanced)
-  // Multiplies every joint's torque limit (the model's rated torque, the URDF effort). 1 is the
-  // published figure; other values are for sensitivity studies only (docs/simulation.md).
+  // Multiplies every joint's torque limits (the rated torque, the URDF effort, and the peak, the
+  // stall torque x reduction). 1 is the published figure; other values are for sensitivity studies
+  // only (docs/simulation.md).
   double torqueScale = 1.0;
+  // The thermal (I^2 t) budget of each motor, in seconds at its peak torque: the budget H drains at
+  // (tau / rated)^2 - 1 per second while |tau| exceeds the rated torque and refills at the same rate
+  // below it; the limit is the full peak for the first three quarters of the budget (1.1 s of stall
+  // from cold at 1.5) and falls linearly to the rated torque over the last quarter. An estimate (the motor board's
+  // current limit is not published). 0: the limit is always the rated torque (the model before 2026-12-13).
+  double peakBudget_s = 1.5;
 };
 
 enum class StartPose : std::uint8_t {
@@ -85,6 +94,10 @@ class MuJoCoBackend : public dcm::JointBackend {
   // the robot settles for settle_s (no clock time passes), then the timelines hold q. The clock
   // (getTime) keeps running across resets: it starts at start_us on construction and never goes back.
   void reset(StartPose pose, const JointVector& q, float stiffness);
+  // The same, with the start orientation perturbed (rad): the torso turned by `yaw` about the world's
+  // vertical, and by `roll` and `pitch` about its own x and y axes before it is lowered onto the floor
+  // (for robustness tests of the stand-up). Zero offsets are reset(pose, q, stiffness).
+  void reset(StartPose pose, const JointVector& q, float stiffness, double yaw, double roll, double pitch);
   // A force (N, world frame) on the torso's centre of mass for duration_s from now.
   void push(const Eigen::Vector3d& force_N, double duration_s);
 
@@ -104,6 +117,10 @@ class MuJoCoBackend : public dcm::JointBackend {
   // Prone and supine postures used by reset(LyingFront / LyingBack) when the caller has none.
   static JointVector lyingPose();
 
+  // The torque limit each joint's motor has now (N m, before the stiffness scaling): between the
+  // rated torque and the peak, depending on its thermal budget. RHipYawPitch reports LHipYawPitch's.
+  double torqueLimit(Joint j) const;
+
   // The joint range of the model (rad).
   const JointVector& minPosition() const { return min_; }
   const JointVector& maxPosition() const { return max_; }
@@ -111,7 +128,7 @@ class MuJoCoBackend : public dcm::JointBackend {
  private:
   struct Impl;
   void step(std::int64_t t_us);
-  void placeOnGround(StartPose pose);
+  void placeOnGround(StartPose pose, double yaw, double roll, double pitch);
   void fsrForces(std::array<float, dcm::kFsrCount>& fsr) const;
   MuJoCoOptions opt_;
   std::unique_ptr<Impl> impl_;

@@ -14,6 +14,10 @@ naokit_add_gtest(naomo_mujoco_kick_tests SOURCES kick_test.cpp
   LIBS naokit::naomo naokit_naomo_host naokit::core)
 target_compile_definitions(naomo_mujoco_kick_tests PRIVATE NAOMO_MJCF_DIR="${PROJECT_SOURCE_DIR}/data/robots/mjcf"
   NAOMO_MODEL_DIR="${PROJECT_SOURCE_DIR}/data/robots")
+naokit_add_gtest(naomo_mujoco_getup_tests SOURCES getup_test.cpp
+  LIBS naokit::naomo naokit_naomo_host naokit::core)
+target_compile_definitions(naomo_mujoco_getup_tests PRIVATE NAOMO_MJCF_DIR="${PROJECT_SOURCE_DIR}/data/robots/mjcf"
+  NAOMO_MODEL_DIR="${PROJECT_SOURCE_DIR}/data/robots")
 # The walk-sim tool end to end: a short straight walk on MuJoCo must not fall (exit code 0, JSON).
 if(TARGET naomo)
   add_test(NAME naomo_walk_sim_mujoco_straight

@@ -3,6 +3,7 @@
 // (mass of the URDF, g, joint speeds), never from what the simulation printed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -266,6 +267,44 @@ TEST(MuJoCoBackend, OtherCyclePeriodsAndCommandLimits) {
   EXPECT_NEAR(sim.maxCommandLimitViolation(), 2.5 - 121.04 * M_PI / 180, 1e-4);  // published knee range
   EXPECT_EQ(sim.maxCommandLimitViolationJoint(), static_cast<int>(naomo::index(Joint::LKneePitch)));
   EXPECT_LE(s.position[naomo::index(Joint::LKneePitch)], 2.112528f + 0.02f);  // the servo stops at the range
+}
+
+TEST(MuJoCoBackend, TheMotorsHoldTheirPeakTorqueOnlyBriefly) {
+  // Lying on the back, the left arm is pressed into the floor (ShoulderPitch commanded 0.55 rad past
+  // the arm along the body): the servo asks for far more than the motor can give. From cold the
+  // limit is the peak, the published stall torque x reduction (15.1 mN m x 150.27 = 2.27 N m); the
+  // thermal budget (1.5 s at the peak) then runs out and the limit falls to the rated torque, the
+  // URDF effort (1.33 N m); resting refills it.
+  MuJoCoBackend sim(options());
+  JointVector q = MuJoCoBackend::lyingPose();
+  sim.reset(StartPose::LyingBack, q, 1.0f);
+  const std::size_t sp = naomo::index(Joint::LShoulderPitch);
+  EXPECT_NEAR(sim.torqueLimit(Joint::LShoulderPitch), 2.27, 0.01);
+  q[sp] = 2.05f;
+  sim.setPositions(q, sim.getTime(0));
+  SensorFrame s;
+  float peakCurrent = 0;  // the current proxy: 1 at the rated torque
+  for (int c = 0; c < 25; ++c) {
+    sim.cycle(s, 0);
+    peakCurrent = std::max(peakCurrent, s.current[sp]);
+  }
+  EXPECT_GT(peakCurrent, 1.6f);                   // 2.27 / 1.33 = 1.71 at the peak
+  for (int c = 0; c < 200; ++c) sim.cycle(s, 0);  // 4 s more pressing
+  EXPECT_NEAR(sim.torqueLimit(Joint::LShoulderPitch), 1.33, 0.03);
+  EXPECT_LT(s.current[sp], 1.05f);
+  EXPECT_GT(s.current[sp], 0.9f);  // still pressing, at the rated torque
+  q[sp] = 1.5f;                    // rest: the budget refills at 1 per second (2.9 of it)
+  sim.setPositions(q, sim.getTime(0));
+  for (int c = 0; c < 200; ++c) sim.cycle(s, 0);
+  EXPECT_NEAR(sim.torqueLimit(Joint::LShoulderPitch), 2.27, 0.01);
+  // Without a budget the limit is always the rated torque.
+  MuJoCoOptions o = options();
+  o.peakBudget_s = 0;
+  MuJoCoBackend rated(o);
+  EXPECT_NEAR(rated.torqueLimit(Joint::LShoulderPitch), 1.33, 0.01);
+  EXPECT_NEAR(rated.torqueLimit(Joint::LKneePitch), 3.02, 0.01);
+  o.peakBudget_s = -1;
+  EXPECT_THROW(MuJoCoBackend{o}, std::invalid_argument);
 }
 
 TEST(MuJoCoBackend, BadInputIsReported) {

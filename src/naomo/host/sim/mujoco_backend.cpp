@@ -44,6 +44,9 @@ struct MuJoCoBackend::Impl {
   std::int64_t step_us = 1000;
   std::array<int, kJointCount> qadr{}, vadr{}, act{}, enc{};
   std::array<double, kJointCount> kp{}, kv{}, stall{}, effort{};
+  // Peak torque limit (stall x reduction x torqueScale), the thermal budget's size and its state
+  // (both in s x ((tau / rated)^2 - 1), see MuJoCoOptions::peakBudget_s).
+  std::array<double, kJointCount> peak{}, heatMax{}, heat{};
   std::array<int, dcm::kFsrCount> fsr{};
   int accel = -1, gyro = -1, torso = -1, floor = -1, lsole = -1, rsole = -1;
   int ball = -1, ballQpos = -1, ballDof = -1;  // the optional ball (body "ball" with a free joint)
@@ -81,6 +84,8 @@ MuJoCoBackend::MuJoCoBackend(MuJoCoOptions o) : opt_(std::move(o)), impl_(std::m
     throw std::runtime_error(file + ": the time step " + std::to_string(ts) + " s is not a whole number of us");
   if (!(opt_.torqueScale > 0) || !std::isfinite(opt_.torqueScale))
     throw std::invalid_argument("MuJoCoBackend: torqueScale must be positive");
+  if (!(opt_.peakBudget_s >= 0) || !std::isfinite(opt_.peakBudget_s))
+    throw std::invalid_argument("MuJoCoBackend: peakBudget_s must be finite and not negative");
   if (opt_.period_us <= 0 || opt_.period_us % impl_->step_us != 0)
     throw std::invalid_argument("MuJoCoBackend: period " + std::to_string(opt_.period_us) +
                                 " us is not a positive multiple of the physics step (" +
@@ -107,6 +112,9 @@ MuJoCoBackend::MuJoCoBackend(MuJoCoOptions o) : opt_(std::move(o)), impl_(std::m
     impl_->stall[i] = m->actuator_user[a * m->nuser_actuator];
     if (!(impl_->kp[i] > 0) || !(impl_->effort[i] > 0) || !(impl_->stall[i] > 0))
       throw std::runtime_error(file + ": actuator '" + jn + "' needs kp > 0, a force range and a stall torque");
+    impl_->peak[i] = std::max(impl_->effort[i], impl_->stall[i] * opt_.torqueScale);
+    const double ratio = impl_->peak[i] / impl_->effort[i];
+    impl_->heatMax[i] = opt_.peakBudget_s * (ratio * ratio - 1.0);
   }
   static const char* kFsrNames[dcm::kFsrCount] = {"LFsrFrontLeft", "LFsrFrontRight", "LFsrRearLeft", "LFsrRearRight",
                                                   "RFsrFrontLeft", "RFsrFrontRight", "RFsrRearLeft", "RFsrRearRight"};
@@ -168,7 +176,7 @@ JointVector MuJoCoBackend::lyingPose() {
   return q;
 }
 
-void MuJoCoBackend::placeOnGround(StartPose pose) {
+void MuJoCoBackend::placeOnGround(StartPose pose, double yaw, double roll, double pitch) {
   mjModel* m = impl_->m;
   mjData* d = impl_->d;
   // Orientation: standing, the left sole flat on the ground; lying, the torso pitched by +-90 deg.
@@ -185,6 +193,9 @@ void MuJoCoBackend::placeOnGround(StartPose pose) {
     r = Eigen::AngleAxisd(pose == StartPose::LyingFront ? kPi / 2 : -kPi / 2, Eigen::Vector3d::UnitY())
             .toRotationMatrix();
   }
+  r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * r *
+      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+      Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const auto q = quatFromRotation(r);
   for (int i = 0; i < 4; ++i) d->qpos[3 + i] = q[static_cast<std::size_t>(i)];
   mj_kinematics(m, d);
@@ -219,7 +230,12 @@ void MuJoCoBackend::placeOnGround(StartPose pose) {
   d->qpos[2] = -minZ + (pose == StartPose::Standing ? 0.0002 : 0.005);
 }
 
-void MuJoCoBackend::reset(StartPose pose, const JointVector& qIn, float stiffness) {
+void MuJoCoBackend::reset(StartPose pose, const JointVector& q, float stiffness) { reset(pose, q, stiffness, 0, 0, 0); }
+
+void MuJoCoBackend::reset(StartPose pose, const JointVector& qIn, float stiffness, double yaw, double roll,
+                          double pitch) {
+  if (!std::isfinite(yaw) || !std::isfinite(roll) || !std::isfinite(pitch))
+    throw std::invalid_argument("MuJoCoBackend::reset: non-finite orientation offset");
   mjModel* m = impl_->m;
   mjData* d = impl_->d;
   mj_resetData(m, d);
@@ -230,13 +246,14 @@ void MuJoCoBackend::reset(StartPose pose, const JointVector& qIn, float stiffnes
   }
   q[index(Joint::RHipYawPitch)] = q[index(Joint::LHipYawPitch)];
   for (std::size_t i = 0; i < kJointCount; ++i) d->qpos[impl_->qadr[i]] = q[i];
-  placeOnGround(pose);
+  placeOnGround(pose, yaw, roll, pitch);
   mj_forward(m, d);
   stiffness = std::clamp(std::isfinite(stiffness) ? stiffness : 0.0f, 0.0f, 1.0f);
   JointVector s{};
   s.fill(stiffness);
   impl_->pushUntil = -1;
   impl_->unstable = false;
+  impl_->heat.fill(0.0);  // cold motors
   // Settle with the servos holding q (the timelines restart afterwards). The clock keeps running
   // across resets (a robot's clock never goes back), and settling takes no clock time.
   if (!started_) now_us_ = opt_.start_us, started_ = true;
@@ -244,6 +261,7 @@ void MuJoCoBackend::reset(StartPose pose, const JointVector& qIn, float stiffnes
   const auto settleSteps = static_cast<std::int64_t>(std::llround(opt_.settle_s * 1e6)) / impl_->step_us;
   for (std::int64_t k = 0; k < settleSteps; ++k) step(now_us_);
   impl_->timeOffset = d->time;
+  impl_->heat.fill(0.0);
   resetTimelines(now_us_, q, s);
   target_ = q;
   stiffness_ = s;
@@ -252,6 +270,16 @@ void MuJoCoBackend::reset(StartPose pose, const JointVector& qIn, float stiffnes
   charge_ = 1.0;
   impl_->prevComTime = -1;
   impl_->comVel.setZero();
+}
+
+double MuJoCoBackend::torqueLimit(Joint j) const {
+  std::size_t i = index(j);
+  if (j == Joint::RHipYawPitch) i = index(Joint::LHipYawPitch);
+  const double hmax = impl_->heatMax[i];
+  if (!(hmax > 0)) return impl_->effort[i];
+  // Full peak until three quarters of the budget are spent, then linearly down to the rated torque.
+  const double f = std::clamp((hmax - impl_->heat[i]) / (0.25 * hmax), 0.0, 1.0);
+  return impl_->effort[i] + (impl_->peak[i] - impl_->effort[i]) * f;
 }
 
 void MuJoCoBackend::push(const Eigen::Vector3d& force_N, double duration_s) {
@@ -282,8 +310,9 @@ void MuJoCoBackend::step(std::int64_t t_us) {
       continue;
     }
     gain[0] = impl_->kp[i], bias[1] = -impl_->kp[i], bias[2] = -impl_->kv[i];
-    m->actuator_forcerange[2 * a] = -s * impl_->effort[i];
-    m->actuator_forcerange[2 * a + 1] = s * impl_->effort[i];
+    const double limit = s * torqueLimit(static_cast<Joint>(i));
+    m->actuator_forcerange[2 * a] = -limit;
+    m->actuator_forcerange[2 * a + 1] = limit;
     const double q = d->qpos[impl_->qadr[i]];
     const double goal = std::clamp(tq, static_cast<double>(min_[i]), static_cast<double>(max_[i]));
     // The drive saturates (full voltage) at stall torque: clip the error there.
@@ -294,6 +323,14 @@ void MuJoCoBackend::step(std::int64_t t_us) {
   const bool pushing = d->time < impl_->pushUntil;
   for (int k = 0; k < 3; ++k) xf[k] = pushing ? impl_->pushForce[k] : 0.0;
   mj_step(m, d);
+  // The thermal budget: I^2 t above the rated torque drains it, below it refills.
+  const double ts = m->opt.timestep;
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    const int a = impl_->act[i];
+    if (a < 0 || !(impl_->heatMax[i] > 0)) continue;
+    const double r = d->actuator_force[a] / impl_->effort[i];
+    impl_->heat[i] = std::clamp(impl_->heat[i] + (r * r - 1.0) * ts, 0.0, impl_->heatMax[i]);
+  }
   if (d->warning[mjWARN_BADQACC].number > 0 && !impl_->unstable) {
     impl_->unstable = true;
     lastError_ = "MuJoCo: the simulation became unstable (bad acceleration) at t = " + std::to_string(d->time) + " s";
