@@ -1,7 +1,8 @@
-// Goal detection (the 2009 thesis's chapter 8): posts and crossbars of the yellow and blue goals, and
-// the white posts of the modern fields, found between the goal-height limit and the field boundary.
+// Goal detection (the 2009 thesis's chapter 8): posts and crossbars of the yellow and blue goals, found
+// between the goal-height limit and the field boundary; and, with GoalConfig::white, the white posts of
+// the modern fields by their own detector (white_posts.h: the steps below are for the coloured goals).
 //
-// One frame, per goal colour:
+// One frame, per goal colour (yellow, blue):
 //  1. Seeds: runs of the goal class on the upper-level scanlines (FrameContext::scan, level 1, from the
 //     goal-height limit down to the field boundary), at least `minSeedRun` rows long; and runs of it on
 //     one row that follows the boundary `boundarySeedRows` above it: every post stands on the field in
@@ -42,6 +43,7 @@
 
 #include "naovi/detect/context.h"
 #include "naovi/detect/percepts.h"
+#include "naovi/detect/white_posts.h"
 
 namespace naovi::detect {
 
@@ -118,7 +120,10 @@ struct GoalConfig {
   GoalDecider decider = GoalDecider::Automaton;
   bool yellow = true, blue = true;
   // White posts (modern fields). Off by default: on the 2009 field white is the lines, robots and walls.
+  // They have their own detector (white_posts.h: vertical white bars standing on the field, found on
+  // the image without the colour table, the scanlines or the deciders), configured by whitePosts.
   bool white = false;
+  WhitePostConfig whitePosts;
   int minSeedRun = 3;            // rows of goal colour on an upper scanline to seed a region
   int boundarySeedRows = 3;      // the seed row along the boundary, rows above it; negative: no such row
   int boundarySeedStep = 1;      // columns between its samples
@@ -131,7 +136,7 @@ struct GoalConfig {
   GoalModel model;               // needed by GoalDecider::Statistical
 };
 
-// Throws std::invalid_argument naming the bad field.
+// Throws std::invalid_argument naming the bad field (also of whitePosts, when white is set).
 void checkGoalConfig(const GoalConfig& cfg);
 
 // Everything detectGoals finds, for tests, tools and the benchmarks.

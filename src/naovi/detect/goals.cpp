@@ -1,6 +1,8 @@
 // Goal detection: seeds, deciders, the goal's case and side (include/naovi/detect/goals.h).
 #include "naovi/detect/goals.h"
 
+#include "naovi/detect/white_posts.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -47,6 +49,7 @@ void checkGoalConfig(const GoalConfig& cfg) {
     bad("decider " + std::to_string(static_cast<int>(cfg.decider)) + " is unknown");
   if (cfg.decider == GoalDecider::Statistical && !cfg.model.trained())
     bad("the statistical decider needs a trained model (trainGoalModel)");
+  if (cfg.white) checkWhitePostConfig(cfg.whitePosts);
 }
 
 namespace {
@@ -56,12 +59,11 @@ struct ColourClass {
   scan::ClassIndex cls;
 };
 
-int colours(const FrameContext& ctx, const GoalConfig& cfg, ColourClass out[3]) {
+int colours(const FrameContext& ctx, const GoalConfig& cfg, ColourClass out[2]) {
   int n = 0;
   if (cfg.yellow && ctx.ids.yellow) out[n++] = {GoalPostPercept::Colour::Yellow, ctx.ids.yellow};
   if (cfg.blue && ctx.ids.blue) out[n++] = {GoalPostPercept::Colour::Blue, ctx.ids.blue};
-  if (cfg.white && ctx.ids.white) out[n++] = {GoalPostPercept::Colour::White, ctx.ids.white};
-  return n;
+  return n;  // white posts have their own detector (white_posts.h), see detectWhitePosts
 }
 
 bool usable(const FrameContext& ctx) {
@@ -85,7 +87,7 @@ GroundPoint groundOf(const FrameContext& ctx, const GoalConfig& cfg, double u, d
 
 void goalSeedsFromScanlines(const FrameContext& ctx, const GoalConfig& cfg, std::vector<GoalSeed>& out) {
   if (!ctx.scan || !usable(ctx)) return;
-  ColourClass cc[3];
+  ColourClass cc[2];
   const int n = colours(ctx, cfg, cc);
   if (n == 0) return;
   const scan::Run* runs = ctx.scan->runs();
@@ -220,10 +222,53 @@ void assemble(const FrameContext& ctx, const GoalConfig& cfg, GoalPostPercept::C
 
 }  // namespace goals_detail
 
+namespace {
+
+// The white posts of the modern fields: WhitePostDetector on the image itself (no colour table, no
+// boundary, no seeds needed); two posts are the goal's left and right post by their order.
+void detectWhitePosts(const FrameContext& ctx, const GoalConfig& cfg, GoalResult& out) {
+  if (!ctx.image) return;
+  WhitePostDetector det(cfg.whitePosts);
+  const std::vector<WhitePost>& found = det.detect(*ctx.image);
+  GoalPercept goal;
+  goal.colour = GoalPostPercept::Colour::White;
+  const std::size_t first = out.posts.size();
+  for (const WhitePost& w : found) {
+    GoalPostPercept p;
+    p.colour = GoalPostPercept::Colour::White;
+    p.uBase = w.uBase;
+    p.vBase = w.vBase;
+    p.uTop = w.uBase;
+    p.vTop = w.vTop;
+    p.width = w.width;
+    p.baseVisible = true;
+    p.ground = groundOf(ctx, cfg, p.uBase, p.vBase);
+    out.posts.push_back(p);
+    GoalBasePoint b;
+    b.colour = p.colour;
+    b.below = GoalBasePoint::Below::Green;
+    b.u = p.uBase;
+    b.v = p.vBase;
+    b.ground = p.ground;
+    out.basePoints.push_back(b);
+  }
+  if (found.size() == 2) {
+    const bool firstLeft = out.posts[first].uBase < out.posts[first + 1].uBase;
+    out.posts[first].side = firstLeft ? GoalPostPercept::Side::Left : GoalPostPercept::Side::Right;
+    out.posts[first + 1].side = firstLeft ? GoalPostPercept::Side::Right : GoalPostPercept::Side::Left;
+  }
+  goal.kase = found.empty()       ? GoalPercept::Case::Nothing
+              : found.size() == 1 ? GoalPercept::Case::OnePost
+                                  : GoalPercept::Case::WholeGoal;
+  out.goals.push_back(goal);
+}
+
+}  // namespace
+
 GoalResult detectGoalsFromSeeds(const FrameContext& ctx, const GoalConfig& cfg, const std::vector<GoalSeed>& seeds) {
   checkGoalConfig(cfg);
   GoalResult out;
-  ColourClass cc[3];
+  ColourClass cc[2];
   const int n = ctx.lut ? colours(ctx, cfg, cc) : 0;
   if (ctx.image && !ctx.image->valid()) throw std::invalid_argument("detectGoals: the image view is not valid");
   if (ctx.camera && ctx.image &&
@@ -256,6 +301,7 @@ GoalResult detectGoalsFromSeeds(const FrameContext& ctx, const GoalConfig& cfg, 
     for (std::size_t i = first; i < out.regions.size(); ++i) mine.push_back(&out.regions[i]);
     goals_detail::assemble(ctx, cfg, cc[k].colour, mine, out);
   }
+  if (cfg.white) detectWhitePosts(ctx, cfg, out);
   return out;
 }
 

@@ -1,23 +1,113 @@
-// White posts of the modern fields (GoalConfig::white) on the 36 labelled RoboEireann images
-// (../shared/data/modern/roboeireann_labeled, YOLO labels, class 2 = goalpost with its box at the
-// post's base). No camera pose is recorded for them: the field boundary is found with a camera that
-// looks down steeply enough that the whole image is ground (the scan then starts at the image top), and
-// the detector runs without a camera (no expected-width feature, no ground points). Colour table: the
-// project's automatic calibration (naovi::color::calibrate, seeded with the nominal field colours) run
-// on each image by itself, as a robot would calibrate on arrival; nothing here is tuned to these images.
+// White posts of the modern fields (GoalConfig::white, the detector of white_posts.h): a drawn frame with
+// a post, a goal line, a field line and a line running away from the camera; and the 36 labelled
+// RoboEireann images (../shared/data/modern/roboeireann_labeled, YOLO labels, class 2 = goalpost with
+// its box at the post's base). The labelled images have no camera pose and no colour table: the
+// detector calibrates the field colour on each image itself. They are the test set: nothing in the
+// detector is fitted to them. Split by name order, the first 18 were looked at while the detector was
+// written (development), the last 18 were not (held out); both halves are reported.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "goal_fixture.h"
 #include "naovi/camera/replay.h"
-#include "naovi/color/calibrate.h"
+#include "naovi/detect/white_posts.h"
 
 namespace naovi::detect {
 namespace {
+
+// ---- a drawn frame ----------------------------------------------------------------------------------
+
+void fill(Image& img, int u0, int v0, int u1, int v1, int y, int cb, int cr) {
+  for (int v = std::max(0, v0); v < std::min(img.height(), v1); ++v)
+    for (int u = std::max(0, u0); u < std::min(img.width(), u1); ++u) {
+      std::uint8_t* p = img.row(v) + 2 * u;
+      p[0] = static_cast<std::uint8_t>(y);
+      p[1] = static_cast<std::uint8_t>(u % 2 == 0 ? cb : cr);
+    }
+}
+
+// Grey wall above row 100, green field below with a little texture, a white post (u 300..313, rows
+// 30..219) standing on the field, a goal line (rows 220..225) under it, a wide horizontal field line
+// (rows 350..357) and a line running away from the camera that narrows from 30 to 6 pixels (rows
+// 120..470).
+Image drawnFrame() {
+  Image img(640, 480);
+  fill(img, 0, 0, 640, 100, 90, 128, 128);
+  for (int v = 100; v < 480; ++v)
+    for (int u = 0; u < 640; u += 2) {
+      const int t = ((u * 7 + v * 13) % 11) - 5;  // texture, deterministic
+      fill(img, u, v, u + 2, v + 1, 100 + t, 100 + t / 2, 110 - t / 2);
+    }
+  fill(img, 0, 220, 640, 226, 200, 126, 126);   // goal line
+  fill(img, 300, 30, 314, 220, 190, 127, 127);  // post
+  fill(img, 0, 350, 640, 358, 200, 126, 126);   // field line
+  for (int v = 120; v < 470; ++v) {
+    const int half = 3 + (v - 120) * 12 / 350;
+    fill(img, 520 - half, v, 520 + half, v + 1, 200, 126, 126);
+  }
+  return img;
+}
+
+TEST(WhitePosts, FindsTheDrawnPostAndNotTheLines) {
+  const Image img = drawnFrame();
+  WhitePostDetector det;
+  const std::vector<WhitePost>& posts = det.detect(img.view());
+  ASSERT_EQ(det.status(), nullptr);
+  ASSERT_EQ(posts.size(), 1u);
+  EXPECT_NEAR(posts[0].uBase, 306.5, 1.5);
+  EXPECT_NEAR(posts[0].vBase, 225, 2);  // the lowest white row above green: the goal line's lower edge
+  EXPECT_NEAR(posts[0].width, 14, 2);
+  EXPECT_LE(posts[0].vTop, 32);
+}
+
+TEST(WhitePosts, GoalModeReportsThePostAndItsGroundPoint) {
+  const Image img = drawnFrame();
+  const ImageView view = img.view();
+  const geometry::CameraModel cam(geometry::Intrinsics::naoV4(640, 480),
+                                  geometry::cameraPose(Eigen::Vector3d(0.05, 0, 0.5), 0, 0.5));
+  FrameContext ctx;
+  ctx.image = &view;
+  ctx.camera = &cam;
+  GoalConfig cfg;
+  cfg.yellow = cfg.blue = false;
+  cfg.white = true;
+  const GoalResult r = detectGoals(ctx, cfg);
+  ASSERT_EQ(r.posts.size(), 1u);
+  EXPECT_EQ(r.posts[0].colour, GoalPostPercept::Colour::White);
+  EXPECT_TRUE(r.posts[0].ground.valid);
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_EQ(r.goals[0].kase, GoalPercept::Case::OnePost);
+  ASSERT_EQ(r.basePoints.size(), 1u);
+  EXPECT_EQ(r.basePoints[0].below, GoalBasePoint::Below::Green);
+}
+
+TEST(WhitePosts, NoFieldColourGivesNothing) {
+  Image img(320, 240);
+  fill(img, 0, 0, 320, 240, 120, 128, 128);
+  WhitePostDetector det;
+  EXPECT_TRUE(det.detect(img.view()).empty());
+  EXPECT_STREQ(det.status(), "no field colour");
+}
+
+TEST(WhitePosts, BadConfigurationAndViewThrow) {
+  WhitePostConfig c;
+  c.maxGap = -1;
+  EXPECT_THROW(WhitePostDetector{c}, std::invalid_argument);
+  GoalConfig g;
+  g.white = true;
+  g.whitePosts.minWidth = 0;
+  EXPECT_THROW(checkGoalConfig(g), std::invalid_argument);
+  WhitePostDetector det;
+  EXPECT_THROW(det.detect(ImageView{}), std::invalid_argument);
+}
+
+// ---- the labelled modern images ---------------------------------------------------------------------
 
 struct Box {
   double cx, cy, w, h;  // pixels
@@ -27,99 +117,105 @@ struct ModernScore {
   int labels = 0, matched = 0, found = 0, foundMatched = 0;
 };
 
-// Runs the white-post mode on every `every`-th labelled image with both crisp deciders.
-std::vector<ModernScore> runModern(int every) {
-  std::vector<ModernScore> out;
-  const std::string dir = goaltest::dataPath("modern/roboeireann_labeled/roboeireann_test.yaml");
-  const std::filesystem::path root = std::filesystem::path(dir).parent_path();
+// Scores of the development half (first 18 names), the held-out half and all images.
+struct ModernScores {
+  ModernScore half[2], total;
+};
+
+ModernScores runModern() {
+  ModernScores out;
+  const std::string yaml = goaltest::dataPath("modern/roboeireann_labeled/roboeireann_test.yaml");
+  const std::filesystem::path root = std::filesystem::path(yaml).parent_path();
   std::vector<std::string> images;
   for (const auto& e : std::filesystem::directory_iterator(root / "images"))
     if (e.path().extension() == ".png") images.push_back(e.path().string());
   std::sort(images.begin(), images.end());
   EXPECT_EQ(images.size(), 36u);
-  std::vector<std::unique_ptr<color::CubeLut>> luts;
-  for (GoalDecider d : {GoalDecider::Fuzzy, GoalDecider::Automaton}) {
-    int labels = 0, matched = 0, found = 0, foundMatched = 0;
-    for (std::size_t k = 0; k < images.size(); k += every) {
-      const std::string& path = images[k];
-      const std::string stem = std::filesystem::path(path).stem().string();
-      std::ifstream lab((root / "labels" / (stem + ".txt")).string());
-      if (!lab.good()) {
-        ADD_FAILURE() << "no label file for " << path;
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    const std::string& path = images[k];
+    const std::string stem = std::filesystem::path(path).stem().string();
+    std::ifstream lab((root / "labels" / (stem + ".txt")).string());
+    if (!lab.good()) {
+      ADD_FAILURE() << "no label file for " << path;
+      continue;
+    }
+    auto src = camera::openFrameSource(path);
+    Image scratch;
+    const ImageView view = src->frame(0, scratch);
+    EXPECT_EQ(view.width, 640) << path;
+    std::vector<Box> posts;
+    std::string line;
+    int lineNo = 0;
+    while (std::getline(lab, line)) {
+      ++lineNo;
+      if (line.empty()) continue;
+      std::istringstream in(line);
+      int cls = -1;
+      Box b{};
+      in >> cls >> b.cx >> b.cy >> b.w >> b.h;
+      if (in.fail() || !(b.cx >= 0 && b.cx <= 1 && b.cy >= 0 && b.cy <= 1)) {
+        ADD_FAILURE() << stem << ".txt:" << lineNo << ": not a YOLO line with coordinates in [0, 1]";
         continue;
       }
-      auto src = camera::openFrameSource(path);
-      Image scratch;
-      const ImageView view = src->frame(0, scratch);
-      EXPECT_EQ(view.width, 640) << path;
-      std::vector<Box> posts;
-      std::string line;
-      int lineNo = 0;
-      while (std::getline(lab, line)) {
-        ++lineNo;
-        if (line.empty()) continue;
-        std::istringstream in(line);
-        int cls = -1;
-        Box b{};
-        in >> cls >> b.cx >> b.cy >> b.w >> b.h;
-        if (in.fail() || !(b.cx >= 0 && b.cx <= 1 && b.cy >= 0 && b.cy <= 1)) {
-          ADD_FAILURE() << stem << ".txt:" << lineNo << ": not a YOLO line with coordinates in [0, 1]";
-          continue;
-        }
-        if (cls != 2) continue;
-        posts.push_back({b.cx * view.width, b.cy * view.height, b.w * view.width, b.h * view.height});
-      }
-      const geometry::CameraModel cam(geometry::Intrinsics::naoV4(view.width, view.height),
-                                      geometry::cameraPose(Eigen::Vector3d(0.05, 0, 0.5), 0, 0.5));
-      if (luts.size() <= k / every) {
-        color::CalibrationOptions co;
-        co.sampleStep = 4;
-        luts.push_back(std::make_unique<color::CubeLut>(color::calibrate({view}, co).cube));
-      }
-      auto p = goaltest::prepare(view, *luts[k / every], cam);
-      p->ctx.camera = nullptr;
-      GoalConfig cfg;
-      cfg.decider = d;
-      cfg.yellow = cfg.blue = false;
-      cfg.white = true;
-      const GoalResult r = detectGoals(p->ctx, cfg);
-      labels += static_cast<int>(posts.size());
-      found += static_cast<int>(r.posts.size());
-      std::vector<bool> used(r.posts.size(), false);
-      for (const Box& b : posts)
-        for (std::size_t i = 0; i < r.posts.size(); ++i) {
-          const GoalPostPercept& q = r.posts[i];
-          if (!used[i] && std::abs(q.uBase - b.cx) <= 0.5 * b.w + 8 && std::abs(q.vBase - b.cy) <= 0.5 * b.h + 25) {
-            used[i] = true;
-            ++matched;
-            break;
-          }
-        }
-      for (bool u : used) foundMatched += u;
+      if (cls != 2) continue;
+      posts.push_back({b.cx * view.width, b.cy * view.height, b.w * view.width, b.h * view.height});
     }
-    std::printf("[goals] modern white posts %-9s: recall %d/%d (%.1f %%), precision %d/%d\n", toString(d), matched,
-                labels, 100.0 * matched / labels, foundMatched, found);
-    out.push_back({labels, matched, found, foundMatched});
+    // No camera pose, no colour table: only the image.
+    FrameContext ctx;
+    ctx.image = &view;
+    GoalConfig cfg;
+    cfg.yellow = cfg.blue = false;
+    cfg.white = true;
+    const GoalResult r = detectGoals(ctx, cfg);
+    // A detection matches a label when its base lies within the box widened by 8 px and heightened
+    // by 25 px; each detection matches at most one label.
+    std::vector<bool> used(r.posts.size(), false);
+    ModernScore s;
+    s.labels = static_cast<int>(posts.size());
+    s.found = static_cast<int>(r.posts.size());
+    for (const Box& b : posts)
+      for (std::size_t i = 0; i < r.posts.size(); ++i) {
+        const GoalPostPercept& q = r.posts[i];
+        if (!used[i] && std::abs(q.uBase - b.cx) <= 0.5 * b.w + 8 && std::abs(q.vBase - b.cy) <= 0.5 * b.h + 25) {
+          used[i] = true;
+          ++s.matched;
+          break;
+        }
+      }
+    for (bool u : used) s.foundMatched += u;
+    for (ModernScore* t : {&out.half[k < 18 ? 0 : 1], &out.total}) {
+      t->labels += s.labels;
+      t->matched += s.matched;
+      t->found += s.found;
+      t->foundMatched += s.foundMatched;
+    }
   }
+  const char* names[3] = {"development", "held out", "all"};
+  const ModernScore* all[3] = {&out.half[0], &out.half[1], &out.total};
+  for (int i = 0; i < 3; ++i)
+    std::printf("[goals] modern white posts, %-11s: recall %d/%d (%.1f %%), precision %d/%d (%.1f %%)\n", names[i],
+                all[i]->matched, all[i]->labels, 100.0 * all[i]->matched / std::max(1, all[i]->labels),
+                all[i]->foundMatched, all[i]->found, 100.0 * all[i]->foundMatched / std::max(1, all[i]->found));
   return out;
 }
 
-// Smoke test, enabled: the mode runs on real modern images and finds some of the labelled posts.
+// Enabled: the mode runs on every labelled image (the same work under qemu) and keeps at least the
+// regression floors below: round figures under what it reached when written (recall 11/39, 28 %,
+// precision 11/34, 32 %; docs/detection-goals.md). They are not the target.
 TEST(GoalsModern, WhitePostsOnRoboEireann) {
-  // Every image everywhere (under qemu too, about 160 s): on a quarter of the images the precision
-  // guard rests on five detections, too few to mean anything.
-  const int every = 1;
-  for (const ModernScore& s : runModern(every)) {
-    EXPECT_EQ(s.labels, 39);
-    EXPECT_GE(s.matched, 1);
-    EXPECT_GE(s.foundMatched * 4, s.found) << "precision below 25 %";
-  }
+  const ModernScores s = runModern();
+  EXPECT_EQ(s.total.labels, 39);
+  EXPECT_GE(s.total.matched * 5, s.total.labels) << "recall below 20 %";
+  EXPECT_GE(s.total.foundMatched * 4, s.total.found) << "precision below 25 %";
 }
 
-// The target, goalpost recall of at least 60 %: NOT MET (about 15 %, docs/detection-goals.md),
-// so disabled; run with --gtest_also_run_disabled_tests.
+// The target, goalpost recall of at least 60 % (with a precision of at least 50 %): NOT MET
+// (recall 11/39, 28 %: development half 10/21, held-out half 1/18; precision 11/34), so disabled;
+// run with --gtest_also_run_disabled_tests.
 TEST(GoalsModern, DISABLED_WhitePostRecallAtLeast60Percent) {
-  for (const ModernScore& s : runModern(1)) EXPECT_GE(s.matched, s.labels * 6 / 10);
+  const ModernScores s = runModern();
+  EXPECT_GE(s.total.matched * 10, s.total.labels * 6);
+  EXPECT_GE(s.total.foundMatched * 2, s.total.found);
 }
 
 }  // namespace
