@@ -112,6 +112,17 @@ std::vector<std::string> almemoryKeys(int n) {
   return keys;
 }
 
+// The joint vectors a write benchmark writes, two in turn. A loop that changed one float of a single
+// vector before each write would also measure a store-forwarding stall (a 4-byte store, then the
+// copy's 16-byte loads over it: about 2 ns of a 6 ns write on this host), which a motion cycle, whose
+// vector was computed long before it is written, does not have. The baselines write the same way.
+struct Sources {
+  float a[kJoints] = {}, b[kJoints] = {};
+  unsigned i = 0;
+  Sources() { b[0] = 1.0f; }
+  const float* next() { return (++i & 1u) ? b : a; }
+};
+
 // The baseline: ALMemory's design.
 struct Baseline {
   struct Entry {
@@ -189,18 +200,18 @@ void MonotonicClock(benchmark::State& s) {
 
 void HandleWrite(benchmark::State& s, Get get) {
   Stores& f = get();
-  float v[kJoints] = {};
+  Sources src;
   for (auto _ : s) {
-    v[0] += 1.0f;
+    const float* v = src.next();
     benchmark::DoNotOptimize(f.writer.write(v, kJoints));
   }
 }
 void HandleWriteGivenTime(benchmark::State& s, Get get) {
   Stores& f = get();
-  float v[kJoints] = {};
+  Sources src;
   std::int64_t t = naokit::monotonicMicros();
   for (auto _ : s) {
-    v[0] += 1.0f;
+    const float* v = src.next();
     benchmark::DoNotOptimize(f.writer.write(v, kJoints, ++t));
   }
 }
@@ -215,9 +226,9 @@ void HandleRead(benchmark::State& s, Get get) {
 void ByNameInsert(benchmark::State& s, Get get) {
   Stores& f = get();
   const std::string key = kByNameKey;
-  float v[kJoints] = {};
+  Sources src;
   for (auto _ : s) {
-    v[0] += 1.0f;
+    const float* v = src.next();
     f.mem->insertData(key, naokit::Value(std::vector<float>(v, v + kJoints)), "Motion");
   }
 }
@@ -229,18 +240,18 @@ void ByNameGet(benchmark::State& s, Get get) {
 void BaselineInsert(benchmark::State& s, Get get) {
   Stores& f = get();
   const std::string key = kJointKey;
-  float v[kJoints] = {};
+  Sources src;
   for (auto _ : s) {
-    v[0] += 1.0f;
+    const float* v = src.next();
     f.base.insertData(key, naokit::Value(std::vector<float>(v, v + kJoints)));
   }
 }
 void BaselineInsertStamped(benchmark::State& s, Get get) {
   Stores& f = get();
   const std::string key = kJointKey;
-  float v[kJoints] = {};
+  Sources src;
   for (auto _ : s) {
-    v[0] += 1.0f;
+    const float* v = src.next();
     f.base.insertDataStamped(key, naokit::Value(std::vector<float>(v, v + kJoints)));
   }
 }
@@ -273,25 +284,27 @@ void contended(benchmark::State& s, Background background, Op op) {
 }
 void HandleWriteContended(benchmark::State& s, Get get) {
   Stores& f = get();
-  float v[kJoints] = {}, r[kJoints];
+  Sources src;
+  float r[kJoints];
   auto reader = f.reader;
   std::int64_t t = naokit::monotonicMicros();
   contended(
       s, [&] { reader.read(r, kJoints); },
       [&] {
-        v[0] += 1.0f;
+        const float* v = src.next();
         benchmark::DoNotOptimize(f.writer.write(v, kJoints, ++t));
       });
 }
 void HandleWriteNeighbourRead(benchmark::State& s, Get get) {
   Stores& f = get();
-  float v[kJoints] = {}, r[kJoints];
+  Sources src;
+  float r[kJoints];
   auto neighbour = f.neighbour;
   std::int64_t t = naokit::monotonicMicros();
   contended(
       s, [&] { neighbour.read(r, kJoints); },
       [&] {
-        v[0] += 1.0f;
+        const float* v = src.next();
         benchmark::DoNotOptimize(f.writer.write(v, kJoints, ++t));
       });
 }
@@ -309,11 +322,12 @@ void HandleReadContended(benchmark::State& s, Get get) {
 void BaselineInsertContended(benchmark::State& s, Get get) {
   Stores& f = get();
   const std::string key = kJointKey;
-  float v[kJoints] = {}, r[kJoints];
+  Sources src;
+  float r[kJoints];
   contended(
       s, [&] { f.base.getInto(key, r); },
       [&] {
-        v[0] += 1.0f;
+        const float* v = src.next();
         f.base.insertData(key, naokit::Value(std::vector<float>(v, v + kJoints)));
       });
 }
@@ -364,15 +378,16 @@ int countInstructions(long n) {
   for (const auto& [name, get] : {std::pair<std::string, Get>{"Single", single}, {"Populated", populated}}) {
     Stores& f = get();
     const std::string key = kJointKey, byName = kByNameKey;
-    float v[kJoints] = {}, out[kJoints];
+    Sources src;
+    float out[kJoints];
     std::int64_t t = naokit::monotonicMicros();
     auto tag = [&](const char* what) { return (name + "/" + what); };
     countOps(tag("HandleWrite").c_str(), n, [&] {
-      v[0] += 1.0f;
+      const float* v = src.next();
       benchmark::DoNotOptimize(f.writer.write(v, kJoints));
     });
     countOps(tag("HandleWriteGivenTime").c_str(), n, [&] {
-      v[0] += 1.0f;
+      const float* v = src.next();
       benchmark::DoNotOptimize(f.writer.write(v, kJoints, ++t));
     });
     countOps(tag("HandleRead").c_str(), n, [&] {
@@ -380,16 +395,16 @@ int countInstructions(long n) {
       benchmark::ClobberMemory();
     });
     countOps(tag("ByNameInsert").c_str(), n, [&] {
-      v[0] += 1.0f;
+      const float* v = src.next();
       f.mem->insertData(byName, naokit::Value(std::vector<float>(v, v + kJoints)), "Motion");
     });
     countOps(tag("ByNameGet").c_str(), n, [&] { benchmark::DoNotOptimize(f.mem->getData(byName)); });
     countOps(tag("BaselineInsert").c_str(), n, [&] {
-      v[0] += 1.0f;
+      const float* v = src.next();
       f.base.insertData(key, naokit::Value(std::vector<float>(v, v + kJoints)));
     });
     countOps(tag("BaselineInsertStamped").c_str(), n, [&] {
-      v[0] += 1.0f;
+      const float* v = src.next();
       f.base.insertDataStamped(key, naokit::Value(std::vector<float>(v, v + kJoints)));
     });
     countOps(tag("BaselineGet").c_str(), n, [&] { benchmark::DoNotOptimize(f.base.getData(key)); });

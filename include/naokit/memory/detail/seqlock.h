@@ -80,12 +80,26 @@ inline void referenceCopyOut(void* dst, const std::uint8_t* payload, std::size_t
     std::memcpy(d + 4 * full, &v, n % 4);
   }
 }
+// A payload starts 8 bytes past a 16-byte boundary (the storage is 64-byte aligned, the header is
+// 24 bytes). The copies move its first 8 bytes alone and the rest as 16-byte aligned blocks: copied
+// from the payload's start instead, 16-byte moves would straddle the boundary between its two cache
+// lines, and a straddling access costs about two.
+template <class P>
+[[gnu::always_inline]] inline P* alignedAfterHead(P* payload) {
+  static_assert(sv::kPayload % 16 == 8, "the payload is 8 bytes past a 16-byte boundary");
+  return static_cast<P*>(__builtin_assume_aligned(payload + 8, 16));
+}
 [[gnu::always_inline]] inline void payloadCopyOut(void* dst, const std::uint8_t* payload, std::size_t n) {
 #if defined(NAOKIT_MEMORY_ATOMIC_COPY)
   referenceCopyOut(dst, payload, n);
 #else
   compilerBarrier();
-  if (n) std::memcpy(dst, payload, n);
+  if (n >= 8) {
+    std::memcpy(dst, payload, 8);
+    std::memcpy(static_cast<std::uint8_t*>(dst) + 8, alignedAfterHead(payload), n - 8);
+  } else if (n) {
+    std::memcpy(dst, payload, n);
+  }
   compilerBarrier();
 #endif
 }
@@ -94,7 +108,12 @@ inline void referenceCopyOut(void* dst, const std::uint8_t* payload, std::size_t
   referenceCopyIn(payload, src, n);
 #else
   compilerBarrier();
-  if (n) std::memcpy(payload, src, n);
+  if (n >= 8) {
+    std::memcpy(payload, src, 8);
+    std::memcpy(alignedAfterHead(payload), static_cast<const std::uint8_t*>(src) + 8, n - 8);
+  } else if (n) {
+    std::memcpy(payload, src, n);
+  }
   compilerBarrier();
 #endif
 }
@@ -141,10 +160,22 @@ template <Writing W = Writing::Owner>
     seq.store(c + 1, std::memory_order_relaxed);
   }
   std::atomic_thread_fence(std::memory_order_release);
+#if defined(NAOKIT_MEMORY_ATOMIC_COPY)
   v.set(sv::kGen, generation);
   v.set(sv::kSize, static_cast<std::uint32_t>(n));
   v.set(sv::kTimeLo, static_cast<std::uint32_t>(timestamp_us));
   v.set(sv::kTimeHi, static_cast<std::uint32_t>(static_cast<std::uint64_t>(timestamp_us) >> 32));
+#else
+  // The four header words as two 8-byte stores, copied like the payload (the seqlock check covers
+  // them alike): little-endian, so the words land where kGen..kTimeHi say.
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the segment layout is little-endian");
+  static_assert(sv::kSize == sv::kGen + 4 && sv::kTimeLo == sv::kGen + 8 && sv::kTimeHi == sv::kGen + 12);
+  const std::uint64_t genSize = generation | static_cast<std::uint64_t>(n) << 32;
+  const std::uint64_t time = static_cast<std::uint64_t>(timestamp_us);
+  compilerBarrier();
+  std::memcpy(v.p + sv::kGen, &genSize, 8);
+  std::memcpy(v.p + sv::kTimeLo, &time, 8);
+#endif
   payloadCopyIn(v.p + sv::kPayload, data, n);
   std::uint32_t hi = v.get(sv::kCountHi);
   if (__builtin_expect(c == 0xfffffffeu, 0)) v.set(sv::kCountHi, ++hi);  // the low word wraps
