@@ -140,8 +140,13 @@ class LineDetector {
   std::vector<double> t_;
   std::vector<float> pts_;   // the Hough transform's input, x y pairs
   std::vector<double> dev_;  // the circle's tangent check
+  std::vector<int> order_;   // the circle hypotheses' points sorted by x, and their coordinates
+  std::vector<double> gx_, gy_;
+  std::vector<double> moments_;  // the circle's inliers' moments, prefix sums
+  std::vector<int> free_;        // findSegments: the points no segment has taken yet
+  std::vector<double> tol_;      // ... and each point's inlier tolerance
   // The Hough transform's buffers (houghLines): accumulator, trig tables, cells above the threshold.
-  std::vector<int> acc_;
+  std::vector<std::uint16_t> acc_;
   std::vector<float> sin_, cos_;
   std::vector<int> cells_;
   std::vector<HoughLineResult> hough_;

@@ -76,27 +76,29 @@ class VisualSonar {
   // std::invalid_argument when the image does not match the camera model's size. A camera that sees no
   // ground gives rays with seen = false (documented empty result).
   //
-  // The rays' pixels (and each pixel's ground point) depend only on the camera model: they are kept
-  // from frame to frame and recomputed only when the camera model (intrinsics or pose) or the image's
-  // stride or pixel format changes, so a still camera costs one classification per ray pixel and a
-  // moving one the projection as well (ground points are computed only where needed). The
-  // result is the same either way (scanReference is the plain version that projects every frame). The
-  // cache makes scan() not thread-safe: one VisualSonar per thread.
+  // The rays' pixels (and each pixel's ground point) depend only on the camera model. A frame whose
+  // camera model (intrinsics or pose), image stride or pixel format differs from the previous frame's
+  // walks the rays directly, stepping and classifying their pixels up to each ray's obstacle (a
+  // moving camera: every frame); when the next frame has the same camera model the rays' pixels are
+  // kept, and later frames cost one classification per ray pixel. Ground points are computed only
+  // where needed, with the camera model's arithmetic inline (FastCamera in visual_sonar.cpp). The
+  // result is the same either way (scanReference is the plain version that projects every frame with
+  // the camera model's own functions). The cache makes scan() not thread-safe: one VisualSonar per
+  // thread.
   void scan(const ImageView& image, const color::Classifier& lut, const geometry::CameraModel& camera,
             VisualSonarScan& out) const;
   // The plain version: projects the rays of this frame as it steps along them (no cache).
   void scanReference(const ImageView& image, const color::Classifier& lut, const geometry::CameraModel& camera,
                      VisualSonarScan& out) const;
-  // How often the ray pixels were computed (camera model changes seen by scan()).
+  // How often scan() saw the camera model change (each such frame walks the rays directly).
   int rayRebuilds() const { return rebuilds_; }
+  // How often scan() kept the rays' pixels (the second frame of an unchanged camera model).
+  int rayCaches() const { return builds_; }
 
  private:
   struct RayPixel {
     std::int32_t yOff, cOff;  // byte offsets of its luma sample and its macropixel's Cb in the image
     std::int16_t u, v;
-    std::uint8_t state;      // the ground point: 0 not computed yet, 1 valid, 2 the ray misses the ground
-    double dist;             // its ground distance from the robot origin (state 1)
-    Eigen::Vector2d ground;  // the pixel centre's ground point (state 1), computed when first needed
   };
   struct RayPath {
     double bearing_rad = 0;
@@ -106,15 +108,22 @@ class VisualSonar {
   void buildRays(const ImageView& img, const geometry::CameraModel& camera) const;
   template <class Lut>
   void walkRays(const ImageView& img, const Lut& lut, const geometry::CameraModel& camera, VisualSonarScan& out) const;
+  template <class Lut>
+  void walkDirect(const ImageView& img, const Lut& lut, const geometry::CameraModel& camera,
+                  VisualSonarScan& out) const;
   void checkImage(const ImageView& img, const geometry::CameraModel& cam) const;
   VisualSonarConfig cfg_;
   std::array<std::uint8_t, 256> kind_{};  // 0 obstacle, 1 field, 2 line
   // The cache of buildRays (see scan()): camera model, image stride and format.
   mutable std::array<double, 29> key_{};
-  mutable bool haveKey_ = false, anyGround_ = false;
-  mutable int rebuilds_ = 0;
+  mutable bool haveKey_ = false, cached_ = false, anyGround_ = false;
+  mutable int rebuilds_ = 0, builds_ = 0;
   mutable std::vector<RayPath> paths_;
   mutable std::vector<RayPixel> pixels_;
+  // Per cached pixel: 0 ground point not computed yet, 1 valid, 2 the pixel's ray misses the ground;
+  // the ground point (x, y, distance).
+  mutable std::vector<std::uint8_t> groundState_;
+  mutable std::vector<Eigen::Vector3d> ground_;
 };
 
 // The camera model for a frame from the joint angles (NaoMo kinematics): the torso's orientation from

@@ -1,9 +1,11 @@
 #include "naovi/detect/lines.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #if defined(__SSE__) || defined(__x86_64__)
 #include <xmmintrin.h>
@@ -31,10 +33,11 @@ void openCvOnce() {
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// Principal axis of points p[idx[i]] (i in [a, b)): mean, unit direction, RMS distance from the line.
+// Principal axis of points p[idx[i]] (i in [a, b)): mean, unit direction, RMS distance from the line
+// (not computed when rms is null).
 template <class GetP>
 void principalAxis(const std::vector<int>& idx, int a, int b, GetP&& get, Eigen::Vector2d& mean, Eigen::Vector2d& dir,
-                   double& rms) {
+                   double* rms) {
   mean.setZero();
   for (int i = a; i < b; ++i) mean += get(idx[i]);
   mean /= (b - a);
@@ -47,16 +50,48 @@ void principalAxis(const std::vector<int>& idx, int a, int b, GetP&& get, Eigen:
   }
   const double ang = 0.5 * std::atan2(2 * sxy, sxx - syy);
   dir = Eigen::Vector2d(std::cos(ang), std::sin(ang));
+  if (!rms) return;
   const Eigen::Vector2d nrm(-dir.y(), dir.x());
   double s = 0;
   for (int i = a; i < b; ++i) {
     const double e = nrm.dot(get(idx[i]) - mean);
     s += e * e;
   }
-  rms = std::sqrt(s / (b - a));
+  *rms = std::sqrt(s / (b - a));
 }
 
-GroundPoint groundOf(const geometry::CameraModel& cam, double u, double v) {
+// CameraModel::imageToGround inline, for the many calls of collectPoints: for a camera without lens
+// distortion the same arithmetic in the same order (pixelToRay's pinhole ray, the pose's rotation,
+// the plane's intersection), so the same results. With distortion, and where floating point keeps
+// excess precision (the x87 of the Geode build, where an inline copy rounds differently), it calls
+// the camera model.
+class GroundProjector {
+ public:
+  explicit GroundProjector(const geometry::CameraModel& cam)
+      : cam_(cam),
+        pinhole_(FLT_EVAL_METHOD == 0 && !cam.intrinsics().distortion.any()),
+        cx_(cam.intrinsics().cx),
+        cy_(cam.intrinsics().cy),
+        fx_(cam.intrinsics().fx),
+        fy_(cam.intrinsics().fy) {}
+  std::optional<Eigen::Vector2d> imageToGround(double u, double v) const {
+    if (!pinhole_) return cam_.imageToGround(u, v);
+    const Eigen::Vector3d d = cam_.cameraToRobot().linear() * Eigen::Vector3d(1.0, -(u - cx_) / fx_, -(v - cy_) / fy_);
+    const Eigen::Vector3d& t = cam_.cameraToRobot().translation();
+    const double dz = 0.0 - t.z();
+    if (!d.allFinite() || !std::isfinite(dz) || std::abs(d.z()) < 1e-12 || !(dz / d.z() > 0)) return std::nullopt;
+    const double s = dz / d.z();
+    return Eigen::Vector2d(t.x() + s * d.x(), t.y() + s * d.y());
+  }
+
+ private:
+  const geometry::CameraModel& cam_;
+  bool pinhole_;
+  double cx_, cy_, fx_, fy_;
+};
+
+template <class Proj>
+GroundPoint groundOf(const Proj& cam, double u, double v) {
   GroundPoint g;
   const auto p = cam.imageToGround(u, v);
   if (!p) return g;
@@ -83,48 +118,25 @@ inline int roundHalfEven(float f) {
 #endif
 }
 
-// The Hough transform of houghLinesPointSet into the given buffers (no allocation once they are large
-// enough). The arithmetic follows cv::HoughLinesPointSet in OpenCV 4.6 step by step (float trig tables
-// scaled by 1 / rhoStep, cvRound of the float sum, the accumulator with a border of one cell), so that
-// the votes fall in the same cells.
-void houghCore(const float* xy, int n, int lineMax, int threshold, double minRho, double maxRho, double rhoStep,
-               double minTheta, double maxTheta, double thetaStep, std::vector<int>& acc, std::vector<float>& sinT,
-               std::vector<float>& cosT, std::vector<int>& cells, std::vector<HoughLineResult>& out) {
-  out.clear();
-  const float irho = 1 / static_cast<float>(rhoStep);
-  const float irhoMin = static_cast<float>(minRho) * irho;
-  int numAngle = static_cast<int>(std::floor((maxTheta - minTheta) / thetaStep)) + 1;
-  if (numAngle > 1 && std::abs(kPi - (numAngle - 1) * thetaStep) < thetaStep / 2) --numAngle;  // theta = pi is 0
-  const int numRho = static_cast<int>(std::lrint((maxRho - minRho + 1) / rhoStep));            // cvRound
-  if (numAngle <= 0 || numRho <= 0 || lineMax <= 0) return;
+// The votes and the maxima of houghCore in an accumulator of Count (16 bits while the point count
+// fits, half the memory to clear per frame).
+template <class Count>
+void houghVote(const float* xy, int n, int lineMax, int threshold, double minRho, double rhoStep, double minTheta,
+               double thetaStep, int numAngle, int numRho, float irhoMin, const float* cosT, const float* sinT,
+               Count* A, std::vector<int>& cells, std::vector<HoughLineResult>& out) {
   const int rowLen = numRho + 2;
   const std::size_t cellCount = static_cast<std::size_t>(numAngle + 2) * static_cast<std::size_t>(rowLen);
-  if (acc.size() < cellCount) acc.resize(cellCount);
-  std::memset(acc.data(), 0, cellCount * sizeof(int));
-  // The trig tables: sinT/cosT hold numAngle entries and, behind them, the three values they were
-  // made from; kept while those stay the same (every frame of one configuration).
-  const float key[3] = {static_cast<float>(minTheta), static_cast<float>(thetaStep), irho};
-  const std::size_t na = static_cast<std::size_t>(numAngle);
-  if (sinT.size() != na + 3 || std::memcmp(sinT.data() + na, key, sizeof key) != 0) {
-    sinT.resize(na + 3);
-    cosT.resize(na);
-    float ang = static_cast<float>(minTheta);
-    for (int a = 0; a < numAngle; ang += static_cast<float>(thetaStep), ++a) {
-      sinT[static_cast<std::size_t>(a)] = static_cast<float>(std::sin(static_cast<double>(ang)) * irho);
-      cosT[static_cast<std::size_t>(a)] = static_cast<float>(std::cos(static_cast<double>(ang)) * irho);
-    }
-    std::memcpy(sinT.data() + na, key, sizeof key);
-  }
+  std::memset(A, 0, cellCount * sizeof(Count));
   cells.clear();
-  int* A = acc.data();
+  const unsigned rhoLimit = static_cast<unsigned>(numRho);
   for (int i = 0; i < n; ++i) {
     const float x = xy[2 * i], y = xy[2 * i + 1];
-    for (int a = 0; a < numAngle; ++a) {
-      const float f = x * cosT[static_cast<std::size_t>(a)] + y * sinT[static_cast<std::size_t>(a)] - irhoMin;
-      const int r = roundHalfEven(f);                                          // cvRound
-      if (static_cast<unsigned>(r) > static_cast<unsigned>(numRho)) continue;  // r < 0 or r > numRho
-      const int cell = (a + 1) * rowLen + r + 1;
-      if (++A[cell] == threshold + 1) cells.push_back(cell);  // passes the threshold: a candidate
+    Count* row = A + rowLen + 1;  // angle 0, rho bin 0 (the accumulator has a border of one cell)
+    for (int a = 0; a < numAngle; ++a, row += rowLen) {
+      const float f = x * cosT[a] + y * sinT[a] - irhoMin;
+      const int r = roundHalfEven(f);                                                 // cvRound
+      if (static_cast<unsigned>(r) > rhoLimit) continue;                              // r < 0 or r > numRho
+      if (++row[r] == threshold + 1) cells.push_back(static_cast<int>(row + r - A));  // a candidate
     }
   }
   // Local maxima (OpenCV scans every cell; only the candidates can pass). OpenCV examines rho bins
@@ -144,7 +156,49 @@ void houghCore(const float* xy, int n, int lineMax, int threshold, double minRho
     const int a = cell / rowLen - 1, r = cell % rowLen - 1;
     const float rho = static_cast<float>(minRho) + static_cast<float>(r) * static_cast<float>(rhoStep);
     const float theta = static_cast<float>(minTheta) + static_cast<float>(a) * static_cast<float>(thetaStep);
-    out.push_back({A[cell], static_cast<double>(rho), static_cast<double>(theta)});
+    out.push_back({static_cast<int>(A[cell]), static_cast<double>(rho), static_cast<double>(theta)});
+  }
+}
+
+// The Hough transform of houghLinesPointSet into the given buffers (no allocation once they are large
+// enough; more than 65535 points take a 32-bit accumulator allocated for the call). The arithmetic
+// follows cv::HoughLinesPointSet in OpenCV 4.6 step by step (float trig tables scaled by 1 / rhoStep,
+// cvRound of the float sum, the accumulator with a border of one cell), so that the votes fall in the
+// same cells.
+void houghCore(const float* xy, int n, int lineMax, int threshold, double minRho, double maxRho, double rhoStep,
+               double minTheta, double maxTheta, double thetaStep, std::vector<std::uint16_t>& acc,
+               std::vector<float>& sinT, std::vector<float>& cosT, std::vector<int>& cells,
+               std::vector<HoughLineResult>& out) {
+  out.clear();
+  const float irho = 1 / static_cast<float>(rhoStep);
+  const float irhoMin = static_cast<float>(minRho) * irho;
+  int numAngle = static_cast<int>(std::floor((maxTheta - minTheta) / thetaStep)) + 1;
+  if (numAngle > 1 && std::abs(kPi - (numAngle - 1) * thetaStep) < thetaStep / 2) --numAngle;  // theta = pi is 0
+  const int numRho = static_cast<int>(std::lrint((maxRho - minRho + 1) / rhoStep));            // cvRound
+  if (numAngle <= 0 || numRho <= 0 || lineMax <= 0) return;
+  const std::size_t cellCount = static_cast<std::size_t>(numAngle + 2) * static_cast<std::size_t>(numRho + 2);
+  // The trig tables: sinT/cosT hold numAngle entries and, behind them, the three values they were
+  // made from; kept while those stay the same (every frame of one configuration).
+  const float key[3] = {static_cast<float>(minTheta), static_cast<float>(thetaStep), irho};
+  const std::size_t na = static_cast<std::size_t>(numAngle);
+  if (sinT.size() != na + 3 || std::memcmp(sinT.data() + na, key, sizeof key) != 0) {
+    sinT.resize(na + 3);
+    cosT.resize(na);
+    float ang = static_cast<float>(minTheta);
+    for (int a = 0; a < numAngle; ang += static_cast<float>(thetaStep), ++a) {
+      sinT[static_cast<std::size_t>(a)] = static_cast<float>(std::sin(static_cast<double>(ang)) * irho);
+      cosT[static_cast<std::size_t>(a)] = static_cast<float>(std::cos(static_cast<double>(ang)) * irho);
+    }
+    std::memcpy(sinT.data() + na, key, sizeof key);
+  }
+  if (n <= 65535) {
+    if (acc.size() < cellCount) acc.resize(cellCount);
+    houghVote(xy, n, lineMax, threshold, minRho, rhoStep, minTheta, thetaStep, numAngle, numRho, irhoMin, cosT.data(),
+              sinT.data(), acc.data(), cells, out);
+  } else {
+    std::vector<int> wide(cellCount);
+    houghVote(xy, n, lineMax, threshold, minRho, rhoStep, minTheta, thetaStep, numAngle, numRho, irhoMin, cosT.data(),
+              sinT.data(), wide.data(), cells, out);
   }
 }
 
@@ -153,7 +207,8 @@ void houghCore(const float* xy, int n, int lineMax, int threshold, double minRho
 std::vector<HoughLineResult> houghLinesPointSet(const std::vector<float>& xy, int lineMax, int threshold, double minRho,
                                                 double maxRho, double rhoStep, double minTheta, double maxTheta,
                                                 double thetaStep) {
-  std::vector<int> acc, cells;
+  std::vector<std::uint16_t> acc;
+  std::vector<int> cells;
   std::vector<float> sinT, cosT;
   std::vector<HoughLineResult> out;
   houghCore(xy.data(), static_cast<int>(xy.size() / 2), lineMax, threshold, minRho, maxRho, rhoStep, minTheta, maxTheta,
@@ -215,6 +270,12 @@ LineDetector::LineDetector(const LineConfig& cfg) : cfg_(cfg) {
   t_.resize(cfg.maxPoints);
   pts_.reserve(2 * static_cast<std::size_t>(cfg.maxPoints));
   dev_.reserve(cfg.maxPoints);
+  moments_.reserve(5 * static_cast<std::size_t>(cfg.maxPoints + 1));
+  free_.reserve(cfg.maxPoints);
+  tol_.reserve(cfg.maxPoints);
+  order_.reserve(cfg.maxPoints);
+  gx_.reserve(cfg.maxPoints);
+  gy_.reserve(cfg.maxPoints);
 }
 
 void LineDetector::collectPoints(const FrameContext& ctx) {
@@ -227,6 +288,8 @@ void LineDetector::collectPoints(const FrameContext& ctx) {
   const int step = sg.config().step;
   const int maxGapRows = cfg_.maxGapSamples * step;
   const geometry::CameraModel* cam = ctx.camera;
+  std::optional<GroundProjector> proj;
+  if (cam) proj.emplace(*cam);
   auto len = [&](int i) { return runs[i].end - runs[i].start; };
   auto add = [&](double u, double v) {
     if (static_cast<int>(dbg_.points.size()) >= cfg_.maxPoints) {
@@ -237,7 +300,7 @@ void LineDetector::collectPoints(const FrameContext& ctx) {
     p.u = static_cast<float>(u);
     p.v = static_cast<float>(v);
     if (cam) {
-      const GroundPoint g = groundOf(*cam, u, v);
+      const GroundPoint g = groundOf(*proj, u, v);
       if (!g.valid || g.distance() > cfg_.maxDistance_m) return;
       p.g = g.position;
       p.sigma = static_cast<float>(g.sigma);
@@ -294,7 +357,7 @@ void LineDetector::collectPoints(const FrameContext& ctx) {
       if (!above || (!below && !atBottom)) continue;
       bool along;
       if (cam) {
-        const auto gA = cam->imageToGround(u, vA), gB = cam->imageToGround(u, vB);
+        const auto gA = proj->imageToGround(u, vA), gB = proj->imageToGround(u, vB);
         if (!gA || !gB) continue;
         const double l = (*gA - *gB).norm();
         if (l > cfg_.maxRunLength_m) continue;
@@ -325,6 +388,22 @@ void LineDetector::findCircle(Percepts& out) {
     rng = rng * 1664525u + 1013904223u;
     return static_cast<int>((rng >> 8) % static_cast<std::uint32_t>(n));
   };
+  // The points sorted by x (ground), as coordinate arrays: a hypothesis counts only the points whose
+  // x lies within R + tol of its centre (the others are farther than R + tol from it; the margin makes
+  // that certain in floating point), and stops once the points left cannot beat the best count. The
+  // counts that can matter are the same as over all points, so the best centre is the same.
+  order_.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) order_[static_cast<std::size_t>(k)] = k;
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return P[a].g.x() < P[b].g.x(); });
+  gx_.resize(static_cast<std::size_t>(n));
+  gy_.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    gx_[static_cast<std::size_t>(k)] = P[order_[static_cast<std::size_t>(k)]].g.x();
+    gy_[static_cast<std::size_t>(k)] = P[order_[static_cast<std::size_t>(k)]].g.y();
+  }
+  const double reach = (R + tol) * (1 + 1e-9) + 1e-12;
+  const double* gx = gx_.data();
+  const double* gy = gy_.data();
   int bestCount = 0;
   Eigen::Vector2d best(0, 0);
   for (int h = 0; h < cfg_.circleHypotheses; ++h) {
@@ -337,9 +416,14 @@ void LineDetector::findCircle(Percepts& out) {
     const double off = std::sqrt(R * R - 0.25 * d * d);
     for (int side = -1; side <= 1; side += 2) {
       const Eigen::Vector2d c = mid + side * off * perp;
+      const int k0 = static_cast<int>(std::lower_bound(gx, gx + n, c.x() - reach) - gx);
+      const int k1 = static_cast<int>(std::upper_bound(gx + k0, gx + n, c.x() + reach) - gx);
+      if (k1 - k0 <= bestCount) continue;
       int count = 0;
-      for (int k = 0; k < n; ++k) {
-        const double r2 = (P[k].g - c).squaredNorm();
+      const double cx = c.x(), cy = c.y();
+      for (int k = k0; k < k1; ++k) {
+        const double dx = gx[k] - cx, dy = gy[k] - cy;
+        const double r2 = dx * dx + dy * dy;
         count += r2 >= lo2 && r2 <= hi2;
       }
       if (count > bestCount) {
@@ -380,7 +464,9 @@ void LineDetector::findCircle(Percepts& out) {
     const double r = d.norm();
     sumR += r;
     sumE2 += (r - R) * (r - R);
-    int b = static_cast<int>(std::floor((std::atan2(d.y(), d.x()) + kPi) / (2 * kPi) * kBins));
+    const double angle = std::atan2(d.y(), d.x());
+    t_[static_cast<std::size_t>(k)] = angle;  // kept for the angle order below
+    int b = static_cast<int>(std::floor((angle + kPi) / (2 * kPi) * kBins));
     bins[std::min(kBins - 1, std::max(0, b))] = true;
   }
   const int m = static_cast<int>(idx_.size());
@@ -404,10 +490,6 @@ void LineDetector::findCircle(Percepts& out) {
   // centre, one line fitted to each) must fit clearly worse than the circle. This rejects the corner
   // of two straight lines, which a circle of the right radius touches along both arms.
   {
-    auto angleOf = [&](int k) {
-      const Eigen::Vector2d d = P[k].g - c;
-      return std::atan2(d.y(), d.x());
-    };
     // Angles relative to the middle of the largest gap, so that the arc does not wrap.
     int gapEnd = 0, runLen = 0, bestLen = -1;
     for (int k = 0; k < 2 * kBins; ++k) {
@@ -419,19 +501,53 @@ void LineDetector::findCircle(Percepts& out) {
       }
     }
     const double gapMid = -kPi + (gapEnd - 0.5 * bestLen + 1) * (2 * kPi / kBins);
-    for (int q = 0; q < m; ++q) t_[idx_[q]] = std::remainder(angleOf(idx_[q]) - gapMid, 2 * kPi) + 2 * kPi;
+    for (int q = 0; q < m; ++q) t_[idx_[q]] = std::remainder(t_[idx_[q]] - gapMid, 2 * kPi) + 2 * kPi;
     std::sort(idx_.begin(), idx_.end(), [&](int a, int b) { return t_[a] < t_[b]; });
+    // Prefix sums of the inliers' moments in angle order (relative to the centre): the principal axis
+    // of any run of them in constant time (the same axis as principalAxis, up to rounding).
+    moments_.resize(5 * static_cast<std::size_t>(m + 1));
+    double* M = moments_.data();
+    M[0] = M[1] = M[2] = M[3] = M[4] = 0;
+    for (int q = 0; q < m; ++q) {
+      const Eigen::Vector2d d = P[idx_[q]].g - c;
+      const double* a = M + 5 * q;
+      double* b = M + 5 * (q + 1);
+      b[0] = a[0] + d.x();
+      b[1] = a[1] + d.y();
+      b[2] = a[2] + d.x() * d.x();
+      b[3] = a[3] + d.x() * d.y();
+      b[4] = a[4] + d.y() * d.y();
+    }
+    // Points [a, b): mean (relative to the centre), unit direction, sum of squared distances from the line.
+    auto axis = [M](int a, int b, Eigen::Vector2d& mean, Eigen::Vector2d& dir) {
+      const double* lo = M + 5 * a;
+      const double* hi = M + 5 * b;
+      const double cnt = b - a;
+      mean = Eigen::Vector2d(hi[0] - lo[0], hi[1] - lo[1]) / cnt;
+      const double sxx = (hi[2] - lo[2]) - cnt * mean.x() * mean.x();
+      const double sxy = (hi[3] - lo[3]) - cnt * mean.x() * mean.y();
+      const double syy = (hi[4] - lo[4]) - cnt * mean.y() * mean.y();
+      // The direction at half the angle atan2(2 sxy, sxx - syy), by the half-angle formulas (the sign
+      // of dir does not matter to its callers).
+      const double h = std::hypot(2 * sxy, sxx - syy);
+      if (h > 0) {
+        const double c2 = (sxx - syy) / h;
+        dir = Eigen::Vector2d(std::sqrt(std::max(0.0, 0.5 * (1 + c2))),
+                              std::copysign(std::sqrt(std::max(0.0, 0.5 * (1 - c2))), sxy));
+      } else {
+        dir = Eigen::Vector2d(1, 0);
+      }
+      const double nx = -dir.y(), ny = dir.x();
+      return std::max(0.0, nx * nx * sxx + 2 * nx * ny * sxy + ny * ny * syy);
+    };
     // The best of several splits (an arm of the corner may hold most of the points).
     Eigen::Vector2d mean, dir;
-    auto get = [&](int k) { return P[k].g; };
     double twoLineRms = 1e300;
     for (int q = 1; q < 8; ++q) {
       const int split = m * q / 8;
       if (split < 3 || m - split < 3) continue;
-      double r0 = 0, r1 = 0;
-      principalAxis(idx_, 0, split, get, mean, dir, r0);
-      principalAxis(idx_, split, m, get, mean, dir, r1);
-      twoLineRms = std::min(twoLineRms, std::sqrt((split * r0 * r0 + (m - split) * r1 * r1) / m));
+      const double e0 = axis(0, split, mean, dir), e1 = axis(split, m, mean, dir);
+      twoLineRms = std::min(twoLineRms, std::sqrt((e0 + e1) / m));
     }
     const double circleRms = std::sqrt(sumE2 / m);
     if (!(circleRms < 0.6 * twoLineRms)) return;
@@ -443,9 +559,8 @@ void LineDetector::findCircle(Percepts& out) {
     dev.clear();
     for (int q = w; q + w < m; ++q) {
       Eigen::Vector2d lm, ld;
-      double lr = 0;
-      principalAxis(idx_, q - w, q + w + 1, get, lm, ld, lr);
-      const Eigen::Vector2d radial = (lm - c).normalized();
+      axis(q - w, q + w + 1, lm, ld);
+      const Eigen::Vector2d radial = lm.normalized();
       dev.push_back(std::abs(ld.dot(radial)));  // sin of the angle from the tangent
     }
     if (dev.empty()) return;
@@ -485,24 +600,33 @@ void LineDetector::findSegments(const FrameContext& ctx, bool ground) {
   auto tolOf = [&](int k) { return ground ? cfg_.inlierTolerance_m + P[k].sigma : cfg_.inlierTolerance_px; };
   const double minLen = ground ? cfg_.minLength_m : cfg_.minLength_px;
   const double maxGap = ground ? cfg_.maxGap_m : cfg_.maxGap_px;
+  // The free points (ascending) and their tolerances; rebuilt when a segment takes points.
+  free_.clear();
+  tol_.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    if (P[k].use == 0) {
+      free_.push_back(k);
+      tol_[static_cast<std::size_t>(k)] = tolOf(k);
+    }
   for (const HoughLineResult& L : hough_) {
     const double rho = L.rho, theta = L.theta;
     Eigen::Vector2d nrm(std::cos(theta), std::sin(theta));
     Eigen::Vector2d mean = rho * nrm;
     Eigen::Vector2d dir(-nrm.y(), nrm.x());
-    double rms = 0;
+    if (static_cast<int>(free_.size()) < cfg_.minPoints) break;  // no candidate can have enough points
     for (int it = 0; it < 3; ++it) {
       idx_.clear();
-      for (int k = 0; k < n; ++k)
-        if (P[k].use == 0 && std::abs(nrm.dot(pos(k) - mean)) <= tolOf(k)) idx_.push_back(k);
+      for (int k : free_)
+        if (std::abs(nrm.dot(pos(k) - mean)) <= tol_[static_cast<std::size_t>(k)]) idx_.push_back(k);
       if (static_cast<int>(idx_.size()) < cfg_.minPoints) break;
-      principalAxis(idx_, 0, static_cast<int>(idx_.size()), pos, mean, dir, rms);
+      principalAxis(idx_, 0, static_cast<int>(idx_.size()), pos, mean, dir, nullptr);
       nrm = Eigen::Vector2d(-dir.y(), dir.x());
     }
     const int m = static_cast<int>(idx_.size());
     if (m < cfg_.minPoints) continue;
     for (int k : idx_) t_[k] = dir.dot(pos(k) - mean);
     std::sort(idx_.begin(), idx_.end(), [&](int a, int b) { return t_[a] < t_[b]; });
+    bool taken = false;
     int a = 0;
     for (int b = 1; b <= m; ++b) {
       const bool split =
@@ -512,7 +636,7 @@ void LineDetector::findSegments(const FrameContext& ctx, bool ground) {
       if (b - a >= cfg_.minPoints) {
         Eigen::Vector2d pm, pd;
         double prms = 0;
-        principalAxis(idx_, a, b, pos, pm, pd, prms);
+        principalAxis(idx_, a, b, pos, pm, pd, &prms);
         double t0 = 1e300, t1 = -1e300;
         for (int q = a; q < b; ++q) {
           const double t = pd.dot(pos(idx_[q]) - pm);
@@ -557,11 +681,14 @@ void LineDetector::findSegments(const FrameContext& ctx, bool ground) {
           s.cut0 = cut(lp.u0, lp.v0, e0);
           s.cut1 = cut(lp.u1, lp.v1, e1);
           for (int q = a; q < b; ++q) P[idx_[q]].use = 2;
+          taken = true;
           dbg_.segments.push_back(s);
         }
       }
       a = b;
     }
+    if (taken)
+      free_.erase(std::remove_if(free_.begin(), free_.end(), [&](int k) { return P[k].use != 0; }), free_.end());
   }
 }
 

@@ -1,6 +1,7 @@
 #include "naovi/detect/visual_sonar.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -57,16 +58,57 @@ void VisualSonar::checkImage(const ImageView& img, const geometry::CameraModel& 
 
 namespace {
 
+// CameraModel::project and imageToGround for the ground plane, inline: for a camera without lens
+// distortion the same arithmetic in the same order as the camera model (the pose's inverse computed
+// once instead of per call), so the same results. With distortion, and where floating point keeps
+// excess precision (the x87 of the Geode build: an inline copy would round differently from the
+// camera model's own functions), it calls the camera model.
+class FastCamera {
+ public:
+  explicit FastCamera(const geometry::CameraModel& cam)
+      : cam_(cam),
+        pinhole_(FLT_EVAL_METHOD == 0 && !cam.intrinsics().distortion.any()),
+        inv_(cam.cameraToRobot().inverse()),
+        cx_(cam.intrinsics().cx),
+        cy_(cam.intrinsics().cy),
+        fx_(cam.intrinsics().fx),
+        fy_(cam.intrinsics().fy) {}
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p) const {
+    if (!pinhole_) return cam_.project(p);
+    const Eigen::Vector3d r = inv_ * p;
+    if (!(r.x() > 1e-9) || !std::isfinite(r.y()) || !std::isfinite(r.z())) return std::nullopt;
+    return Eigen::Vector2d(cx_ - fx_ * r.y() / r.x(), cy_ - fy_ * r.z() / r.x());
+  }
+  std::optional<Eigen::Vector2d> imageToGround(double u, double v) const {
+    if (!pinhole_) return cam_.imageToGround(u, v);
+    const Eigen::Vector3d d = cam_.cameraToRobot().linear() * Eigen::Vector3d(1.0, -(u - cx_) / fx_, -(v - cy_) / fy_);
+    const Eigen::Vector3d& t = cam_.cameraToRobot().translation();
+    const double dz = 0.0 - t.z();
+    if (!d.allFinite() || !std::isfinite(dz) || std::abs(d.z()) < 1e-12 || !(dz / d.z() > 0)) return std::nullopt;
+    const double s = dz / d.z();
+    return Eigen::Vector2d(t.x() + s * d.x(), t.y() + s * d.y());
+  }
+
+ private:
+  const geometry::CameraModel& cam_;
+  bool pinhole_;
+  Eigen::Isometry3d inv_;
+  double cx_, cy_, fx_, fy_;
+};
+
 // The bearings the image covers: ground points of the image border (relative to the camera's heading,
 // so that a camera looking backwards does not wrap), limited to [-maxBearing, maxBearing]. False when
 // no ground between near and far distance is in the image (b0, b1 are then the configured limits).
-bool bearingRange(const geometry::CameraModel& cam, const VisualSonarConfig& cfg, double& b0, double& b1) {
+// Not inlined: every caller gets the same rounding (the x87 keeps excess precision in registers).
+__attribute__((noinline)) bool bearingRange(const geometry::CameraModel& cam, const VisualSonarConfig& cfg, double& b0,
+                                            double& b1) {
   const int W = cam.intrinsics().width, H = cam.intrinsics().height;
   const Eigen::Matrix3d& R = cam.cameraToRobot().linear();
   const double heading = std::atan2(R(1, 0), R(0, 0));
   double lo = 1e9, hi = -1e9;
+  const FastCamera fc(cam);
   auto consider = [&](double u, double v) {
-    const auto g = cam.imageToGround(u, v);
+    const auto g = fc.imageToGround(u, v);
     if (!g) return;
     const double d = g->norm();
     if (d < cfg.nearDistance || d > cfg.farDistance) return;
@@ -93,6 +135,11 @@ bool bearingRange(const geometry::CameraModel& cam, const VisualSonarConfig& cfg
   return anyGround;
 }
 
+// Ray i's bearing: the centre of its bin. Not inlined, so that every caller rounds alike (x87).
+__attribute__((noinline)) double rayBearing(double b0, double b1, int i, int rays) {
+  return b0 + (b1 - b0) * (i + 0.5) / rays;
+}
+
 std::array<double, 29> cameraKey(const ImageView& img, const geometry::CameraModel& cam) {
   const geometry::Intrinsics& k = cam.intrinsics();
   std::array<double, 29> key{};
@@ -117,23 +164,128 @@ std::array<double, 29> cameraKey(const ImageView& img, const geometry::CameraMod
 }  // namespace
 
 namespace {
-// The ground point of a ray pixel, computed once per camera model (the pixel's state says whether).
-template <class Px>
-bool groundOf(Px& p, const geometry::CameraModel& cam) {
-  if (p.state == 0) {
-    const auto g = cam.imageToGround(p.u + 0.5, p.v + 0.5);
-    p.state = g ? 1 : 2;
-    if (g) {
-      p.ground = *g;
-      p.dist = g->norm();
+
+// The pixels of one ray in scanReference's order: chords between ground samples in a geometric
+// progression, each pixel once (consecutive repeats dropped). Calls f(u, v, d) for each pixel (d: the
+// ground distance of the chord's far sample) until f returns false.
+template <class F>
+inline __attribute__((always_inline)) void stepRay(const FastCamera& fc, int W, int H, const VisualSonarConfig& cfg,
+                                                   double q, double bearing, F&& f) {
+  const Eigen::Vector2d dir(std::cos(bearing), std::sin(bearing));
+  int lastU = -1, lastV = -1;
+  bool havePrev = false;
+  Eigen::Vector2d prev(0, 0);
+  double d = cfg.nearDistance;
+  for (int s = 0; s < cfg.samplesPerRay; ++s, d *= q) {
+    const Eigen::Vector2d g = d * dir;
+    const auto p = fc.project(Eigen::Vector3d(g.x(), g.y(), 0));
+    if (!p || !p->allFinite()) {
+      havePrev = false;
+      continue;
     }
+    if (havePrev) {
+      const Eigen::Vector2d a = prev, b = *p;
+      const double len = std::max(std::abs(b.x() - a.x()), std::abs(b.y() - a.y()));
+      const int n = static_cast<int>(std::ceil(std::min(len, 4.0 * (W + H))));
+      // Only the steps near the part of the chord inside the image (most of a far chord lies outside):
+      // the parameter range where a + (b - a) s is in [0, W) x [0, H), widened by two steps, so that the
+      // in-image test below decides exactly as on every step.
+      double lo = 0, hi = 1;
+      for (int axis = 0; axis < 2; ++axis) {
+        const double a0 = a[axis], dd = b[axis] - a[axis], size = axis == 0 ? W : H;
+        if (dd == 0) {
+          if (!(a0 >= 0 && a0 < size)) hi = -1;
+          continue;
+        }
+        const double s0 = (0 - a0) / dd, s1 = (size - a0) / dd;
+        lo = std::max(lo, std::min(s0, s1));
+        hi = std::min(hi, std::max(s0, s1));
+      }
+      if (hi >= lo - 4.0 / std::max(n, 1)) {
+        const int tFirst = std::max(1, static_cast<int>(std::floor(lo * n)) - 2);
+        const int tLast = std::min(n, static_cast<int>(std::ceil(hi * n)) + 2);
+#if FLT_EVAL_METHOD == 0
+        // c = a + (b - a) * (t / n) per coordinate, as scanReference's vector expression rounds it.
+        const double ax = a.x(), ay = a.y(), dx = b.x() - a.x(), dy = b.y() - a.y(), nd = n, Wd = W, Hd = H;
+        for (int t = tFirst; t <= tLast; ++t) {
+          const double st = static_cast<double>(t) / nd;
+          const double cx = ax + dx * st, cy = ay + dy * st;
+          if (!(cx >= 0 && cy >= 0 && cx < Wd && cy < Hd)) continue;
+          const int u = static_cast<int>(cx), v = static_cast<int>(cy);
+#else
+        // Excess precision (x87): scanReference's own expression, so that it rounds alike.
+        for (int t = tFirst; t <= tLast; ++t) {
+          const Eigen::Vector2d c = a + (b - a) * (static_cast<double>(t) / n);
+          if (!(c.x() >= 0 && c.y() >= 0 && c.x() < W && c.y() < H)) continue;
+          const int u = static_cast<int>(c.x()), v = static_cast<int>(c.y());
+#endif
+          if (u == lastU && v == lastV) continue;
+          lastU = u;
+          lastV = v;
+          if (!f(u, v, d)) return;
+        }
+      }
+    }
+    prev = *p;
+    havePrev = true;
   }
-  return p.state == 1;
 }
+
+// scanReference's decisions along one ray, pixel by pixel. ground(k) gives pixel k's ground point
+// (x, y, distance; nullptr when its ray misses the ground).
+struct RayState {
+  int run = 0, runAt = 0, whiteAt = 0, last = -1;
+  bool white = false;  // inside a white run
+  double whiteStart = 0;
+};
+
+// Processes pixel k of kind (0 obstacle, 1 field, 2 line); returns true when the ray is done (an
+// obstacle run: `ray` is filled).
+template <class Ground>
+bool walkPixel(RayState& st, int k, std::uint8_t kind, const VisualSonarConfig& cfg, Ground&& ground, SonarRay& ray) {
+  st.last = k;
+  if (kind == 1) {
+    st.run = 0;
+    st.white = false;
+    return false;
+  }
+  if (kind == 2) {
+    st.run = 0;
+    const Eigen::Vector3d* g = ground(k);  // x, y, distance
+    if (!st.white) {
+      st.white = true;
+      st.whiteAt = k;
+      st.whiteStart = g ? g->z() : 0;
+    }
+    // Too long for a line: a white obstacle (a robot) from the run's start.
+    if (g && g->z() - st.whiteStart > cfg.maxLineRun) {
+      st.runAt = st.whiteAt;
+      st.run = cfg.minObstacleRun;
+    } else {
+      return false;
+    }
+  } else if (st.run == 0) {
+    // An obstacle pixel right after white: the obstacle starts where the white did.
+    st.runAt = st.white ? st.whiteAt : k;
+    ++st.run;
+  } else {
+    ++st.run;
+  }
+  if (st.run < cfg.minObstacleRun) return false;
+  if (const Eigen::Vector3d* g = ground(st.runAt)) {
+    ray.obstacle = true;
+    ray.obstacleGround = g->head<2>();
+    ray.obstacleDistance = g->z();
+    ray.freeTo = ray.obstacleDistance;
+  }
+  return true;
+}
+
 }  // namespace
 
 void VisualSonar::buildRays(const ImageView& img, const geometry::CameraModel& cam) const {
-  ++rebuilds_;
+  ++builds_;
+  const FastCamera fc(cam);
   const int oy = img.format == PixelFormat::YUYV ? 0 : 1, ou = img.format == PixelFormat::YUYV ? 1 : 0;
   const int W = cam.intrinsics().width, H = cam.intrinsics().height;
   paths_.resize(static_cast<std::size_t>(cfg_.rays));
@@ -144,75 +296,25 @@ void VisualSonar::buildRays(const ImageView& img, const geometry::CameraModel& c
   for (int i = 0; i < cfg_.rays; ++i) {
     RayPath& path = paths_[static_cast<std::size_t>(i)];
     path = RayPath{};
-    path.bearing_rad = b0 + (b1 - b0) * (i + 0.5) / cfg_.rays;  // bin centres
+    path.bearing_rad = rayBearing(b0, b1, i, cfg_.rays);  // bin centres
     path.first = static_cast<int>(pixels_.size());
     if (!anyGround_) continue;
-    // The same stepping as scanReference: chords between ground samples in a geometric progression,
-    // each pixel once (consecutive repeats dropped).
-    const Eigen::Vector2d dir(std::cos(path.bearing_rad), std::sin(path.bearing_rad));
-    int lastU = -1, lastV = -1;
-    bool havePrev = false;
-    Eigen::Vector2d prev(0, 0);
-    double d = cfg_.nearDistance;
-    for (int s = 0; s < cfg_.samplesPerRay; ++s, d *= q) {
-      const Eigen::Vector2d g = d * dir;
-      const auto p = cam.project(Eigen::Vector3d(g.x(), g.y(), 0));
-      if (!p || !p->allFinite()) {
-        havePrev = false;
-        continue;
+    stepRay(fc, W, H, cfg_, q, path.bearing_rad, [&](int u, int v, double d) {
+      if (path.count == 0) {
+        const auto g = fc.imageToGround(u + 0.5, v + 0.5);
+        path.seenFrom = g ? g->norm() : d;
       }
-      if (havePrev) {
-        const Eigen::Vector2d a = prev, b = *p;
-        const double len = std::max(std::abs(b.x() - a.x()), std::abs(b.y() - a.y()));
-        const int n = static_cast<int>(std::ceil(std::min(len, 4.0 * (W + H))));
-        // Only the steps near the part of the chord inside the image (most of a far chord lies outside):
-        // the parameter range where a + (b - a) s is in [0, W) x [0, H), widened by two steps, so that the
-        // in-image test below decides exactly as on every step.
-        double lo = 0, hi = 1;
-        for (int axis = 0; axis < 2; ++axis) {
-          const double a0 = a[axis], dd = b[axis] - a[axis], size = axis == 0 ? W : H;
-          if (dd == 0) {
-            if (!(a0 >= 0 && a0 < size)) hi = -1;
-            continue;
-          }
-          const double s0 = (0 - a0) / dd, s1 = (size - a0) / dd;
-          lo = std::max(lo, std::min(s0, s1));
-          hi = std::min(hi, std::max(s0, s1));
-        }
-        if (!(hi >= lo - 4.0 / std::max(n, 1))) {
-          prev = *p;
-          havePrev = true;
-          continue;
-        }
-        const int tFirst = std::max(1, static_cast<int>(std::floor(lo * n)) - 2);
-        const int tLast = std::min(n, static_cast<int>(std::ceil(hi * n)) + 2);
-        for (int t = tFirst; t <= tLast; ++t) {
-          const Eigen::Vector2d c = a + (b - a) * (static_cast<double>(t) / n);
-          if (!(c.x() >= 0 && c.y() >= 0 && c.x() < W && c.y() < H)) continue;
-          const int u = static_cast<int>(c.x()), v = static_cast<int>(c.y());
-          if (u == lastU && v == lastV) continue;
-          lastU = u;
-          lastV = v;
-          const std::int32_t rowOff = static_cast<std::int32_t>(v) * img.stride;
-          RayPixel px{rowOff + 2 * u + oy,
-                      rowOff + 4 * (u / 2) + ou,
-                      static_cast<std::int16_t>(u),
-                      static_cast<std::int16_t>(v),
-                      0,
-                      0,
-                      Eigen::Vector2d(0, 0)};
-          if (path.count == 0) {
-            groundOf(px, cam);
-            path.seenFrom = px.state == 1 ? px.dist : d;
-          }
-          pixels_.push_back(px);
-          ++path.count;
-        }
-      }
-      prev = *p;
-      havePrev = true;
-    }
+      const std::int32_t rowOff = static_cast<std::int32_t>(v) * img.stride;
+      const std::int32_t pair = static_cast<std::int32_t>(static_cast<unsigned>(u) >> 1);  // u >= 0
+      pixels_.push_back(
+          {rowOff + 2 * u + oy, rowOff + 4 * pair + ou, static_cast<std::int16_t>(u), static_cast<std::int16_t>(v)});
+      ++path.count;
+      return true;
+    });
   }
+  // The pixels' ground points, computed when first needed.
+  groundState_.assign(pixels_.size(), 0);
+  ground_.resize(pixels_.size());
 }
 
 void VisualSonar::scan(const ImageView& img, const color::Classifier& lut, const geometry::CameraModel& cam,
@@ -220,24 +322,31 @@ void VisualSonar::scan(const ImageView& img, const color::Classifier& lut, const
   checkImage(img, cam);
   const std::array<double, 29> key = cameraKey(img, cam);
   if (!haveKey_ || key != key_) {
-    buildRays(img, cam);
+    // A new camera model: walk the rays directly (a moving camera changes it every frame); the ray
+    // pixels are kept only when the next frame has the same camera model.
     key_ = key;
     haveKey_ = true;
+    cached_ = false;
+    ++rebuilds_;
+  } else if (!cached_) {
+    buildRays(img, cam);
+    cached_ = true;
   }
   out.timestamp_us = img.timestamp_us;
   out.rays.resize(static_cast<std::size_t>(cfg_.rays));
   // The classification inline for the concrete tables (a virtual call per pixel otherwise).
   if (const auto* bit = dynamic_cast<const color::BitLut*>(&lut))
-    walkRays(img, *bit, cam, out);
+    cached_ ? walkRays(img, *bit, cam, out) : walkDirect(img, *bit, cam, out);
   else if (const auto* cube = dynamic_cast<const color::CubeLut*>(&lut))
-    walkRays(img, *cube, cam, out);
+    cached_ ? walkRays(img, *cube, cam, out) : walkDirect(img, *cube, cam, out);
   else
-    walkRays(img, lut, cam, out);
+    cached_ ? walkRays(img, lut, cam, out) : walkDirect(img, lut, cam, out);
 }
 
 template <class Lut>
 void VisualSonar::walkRays(const ImageView& img, const Lut& lut, const geometry::CameraModel& cam,
                            VisualSonarScan& out) const {
+  const FastCamera fc(cam);
   const std::uint8_t* data = img.data;
   for (int i = 0; i < cfg_.rays; ++i) {
     const RayPath& path = paths_[static_cast<std::size_t>(i)];
@@ -247,53 +356,107 @@ void VisualSonar::walkRays(const ImageView& img, const Lut& lut, const geometry:
     if (!anyGround_ || path.count == 0) continue;
     ray.seen = true;
     ray.seenFrom = path.seenFrom;
-    RayPixel* px = pixels_.data() + path.first;
-    int run = 0, runAt = 0, whiteAt = 0, last = 0;
-    bool white = false;  // inside a white run
-    double whiteStart = 0;
-    for (int k = 0; k < path.count; ++k) {
-      RayPixel& p = px[k];
-      last = k;
+    const RayPixel* px = pixels_.data() + path.first;
+    std::uint8_t* state = groundState_.data() + path.first;
+    Eigen::Vector3d* gp = ground_.data() + path.first;
+    // Pixel k's ground point (x, y, distance), computed once per camera model.
+    auto ground = [&](int k) -> const Eigen::Vector3d* {
+      if (state[k] == 0) {
+        const auto g = fc.imageToGround(px[k].u + 0.5, px[k].v + 0.5);
+        state[k] = g ? 1 : 2;
+        if (g) gp[k] = Eigen::Vector3d(g->x(), g->y(), g->norm());
+      }
+      return state[k] == 1 ? &gp[k] : nullptr;
+    };
+    RayState st;
+    bool done = false;
+    for (int k = 0; k < path.count && !done; ++k) {
+      const RayPixel& p = px[k];
       const std::uint8_t kind = kind_[lut.classIndex(data[p.yOff], data[p.cOff], data[p.cOff + 2])];
-      if (kind == 1) {
-        run = 0;
-        white = false;
+      if (kind == 1 && !st.white && st.run == 0) {  // field after field: nothing changes
+        st.last = k;
         continue;
       }
-      if (kind == 2) {
-        run = 0;
-        if (!white) {
-          white = true;
-          whiteAt = k;
-          whiteStart = groundOf(p, cam) ? p.dist : 0;
-        }
-        // Too long for a line: a white obstacle (a robot) from the run's start.
-        if (groundOf(p, cam) && p.dist - whiteStart > cfg_.maxLineRun) {
-          runAt = whiteAt;
-          run = cfg_.minObstacleRun;
-        } else {
-          continue;
-        }
-      } else if (run == 0) {
-        // An obstacle pixel right after white: the obstacle starts where the white did.
-        runAt = white ? whiteAt : k;
-        ++run;
-      } else {
-        ++run;
-      }
-      if (run >= cfg_.minObstacleRun) {
-        RayPixel& r = px[runAt];
-        if (groundOf(r, cam)) {
-          ray.obstacle = true;
-          ray.obstacleGround = r.ground;
-          ray.obstacleDistance = r.dist;
-          ray.obstaclePixel = Eigen::Vector2d(r.u + 0.5, r.v + 0.5);
-          ray.freeTo = ray.obstacleDistance;
-        }
-        break;
-      }
+      done = walkPixel(st, k, kind, cfg_, ground, ray);
     }
-    if (!ray.obstacle) ray.freeTo = groundOf(px[last], cam) ? std::min(px[last].dist, cfg_.farDistance) : ray.seenFrom;
+    if (ray.obstacle) {
+      ray.obstaclePixel = Eigen::Vector2d(px[st.runAt].u + 0.5, px[st.runAt].v + 0.5);
+    } else {
+      const Eigen::Vector3d* g = ground(st.last);
+      ray.freeTo = g ? std::min(g->z(), cfg_.farDistance) : ray.seenFrom;
+    }
+  }
+}
+
+template <class Lut>
+void VisualSonar::walkDirect(const ImageView& img, const Lut& lut, const geometry::CameraModel& cam,
+                             VisualSonarScan& out) const {
+  const FastCamera fc(cam);
+  const int W = cam.intrinsics().width, H = cam.intrinsics().height;
+  const int oy = img.format == PixelFormat::YUYV ? 0 : 1, ou = img.format == PixelFormat::YUYV ? 1 : 0;
+  const std::uint8_t* data = img.data;
+  const int stride = img.stride;
+  double b0 = 0, b1 = 0;
+  const bool anyGround = bearingRange(cam, cfg_, b0, b1);
+  const double q = std::pow(cfg_.farDistance / cfg_.nearDistance, 1.0 / (cfg_.samplesPerRay - 1));
+  // The pixels the decisions may come back to: the current one, the white run's first and the
+  // obstacle run's first, each with its ground point once computed.
+  struct Px {
+    int u = 0, v = 0;
+    std::uint8_t state = 0;  // 0 not computed, 1 valid, 2 misses the ground
+    Eigen::Vector3d g{0, 0, 0};
+  };
+  for (int i = 0; i < cfg_.rays; ++i) {
+    SonarRay& ray = out.rays[static_cast<std::size_t>(i)];
+    ray = SonarRay{};
+    ray.bearing_rad = rayBearing(b0, b1, i, cfg_.rays);  // bin centres
+    if (!anyGround) continue;
+    Px cur, white, start;
+    auto groundOf = [&](Px& p) -> const Eigen::Vector3d* {
+      if (p.state == 0) {
+        const auto g = fc.imageToGround(p.u + 0.5, p.v + 0.5);
+        p.state = g ? 1 : 2;
+        if (g) p.g = Eigen::Vector3d(g->x(), g->y(), g->norm());
+      }
+      return p.state == 1 ? &p.g : nullptr;
+    };
+    RayState st;
+    int k = 0;
+    auto ground = [&](int j) -> const Eigen::Vector3d* {
+      return groundOf(j == k ? cur : j == st.whiteAt ? white : start);
+    };
+    bool done = false;
+    stepRay(
+        fc, W, H, cfg_, q, ray.bearing_rad, [&](int u, int v, double d) __attribute__((always_inline)) {
+          const int rowOff = v * stride;
+          const int cOff = rowOff + 4 * static_cast<int>(static_cast<unsigned>(u) >> 1) + ou;
+          const std::uint8_t kind = kind_[lut.classIndex(data[rowOff + 2 * u + oy], data[cOff], data[cOff + 2])];
+          cur.u = u;
+          cur.v = v;
+          cur.state = 0;
+          if (k == 0) {
+            ray.seen = true;
+            const Eigen::Vector3d* g = groundOf(cur);
+            ray.seenFrom = g ? g->z() : d;
+          }
+          if (kind == 1 && !st.white && st.run == 0) {  // field after field: nothing changes
+            st.last = k++;
+            return true;
+          }
+          done = walkPixel(st, k, kind, cfg_, ground, ray);
+          if (st.whiteAt == k) white = cur;  // a white run starts here
+          if (st.runAt == k) start = cur;    // an obstacle run starts here
+          ++k;
+          return !done;
+        });
+    if (!ray.seen) continue;
+    if (ray.obstacle) {
+      const Px& r = st.runAt == k - 1 ? cur : st.runAt == st.whiteAt ? white : start;
+      ray.obstaclePixel = Eigen::Vector2d(r.u + 0.5, r.v + 0.5);
+    } else {
+      const Eigen::Vector3d* g = groundOf(cur);  // the last pixel
+      ray.freeTo = g ? std::min(g->z(), cfg_.farDistance) : ray.seenFrom;
+    }
   }
 }
 
@@ -311,7 +474,7 @@ void VisualSonar::scanReference(const ImageView& img, const color::Classifier& l
   for (int i = 0; i < cfg_.rays; ++i) {
     SonarRay& ray = out.rays[static_cast<std::size_t>(i)];
     ray = SonarRay{};
-    ray.bearing_rad = b0 + (b1 - b0) * (i + 0.5) / cfg_.rays;  // bin centres
+    ray.bearing_rad = rayBearing(b0, b1, i, cfg_.rays);  // bin centres
     if (!anyGround) continue;
     const Eigen::Vector2d dir(std::cos(ray.bearing_rad), std::sin(ray.bearing_rad));
     int run = 0, lastU = -1, lastV = -1;

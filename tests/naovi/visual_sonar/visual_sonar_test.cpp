@@ -258,15 +258,17 @@ TEST(VisualSonar, CachedRaysEqualTheReference) {
   };
   VisualSonarScan fast, ref;
   int obstacles = 0;
-  // Each camera twice in a row (the second from the cache), then the first again (a change back).
-  for (int k : {0, 0, 1, 1, 2, 2, 3, 3, 0}) {
+  // A new camera walks the rays directly, the second frame with it keeps the ray pixels, later ones
+  // walk the kept pixels; then the first camera again (a change back).
+  for (int k : {0, 0, 0, 1, 1, 2, 2, 3, 3, 3, 0}) {
     sonar.scan(frames[k].image.view(), lut, cams[k], fast);
     sonar.scanReference(frames[k].image.view(), lut, cams[k], ref);
     same(fast, ref);
     for (const auto& r : fast.rays) obstacles += r.obstacle;
   }
-  EXPECT_EQ(sonar.rayRebuilds(), 5);
-  EXPECT_GT(obstacles, 8);  // the comparison covered rays with obstacles
+  EXPECT_EQ(sonar.rayRebuilds(), 5);  // camera changes
+  EXPECT_EQ(sonar.rayCaches(), 4);    // pixels kept
+  EXPECT_GT(obstacles, 8);            // the comparison covered rays with obstacles
 }
 
 TEST(VisualSonar, BadInput) {
