@@ -19,6 +19,7 @@
 
 #include "frame_blob.h"
 #include "log_player.h"
+#include "module_test_util.h"
 #include "naokit/broker/broker.h"
 #include "naokit/broker/config.h"
 #include "naokit/log/reader.h"
@@ -40,19 +41,9 @@ namespace M = naokit::modules;
 using naokit::Value;
 
 std::string tmp(const std::string& tag) { return "/tmp/naokit-modtest-" + std::to_string(::getpid()) + "-" + tag; }
-std::string instance(const std::string& tag) {
-  static int n = 0;
-  return "mt-" + std::to_string(::getpid()) + "-" + tag + "-" + std::to_string(n++);
-}
-
-bool eventually(const std::function<bool()>& pred, double seconds = 30.0) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return pred();
-}
+std::string instance(const std::string& tag) { return "mt-" + modtest::uniq(tag); }
+using modtest::eventually;
+using modtest::getInt;
 
 naokit::Broker::Options quiet() {
   naokit::Broker::Options o;
@@ -139,12 +130,6 @@ std::map<std::string, StreamRecords> byStream(const L::LogReader& r) {
     e.data.emplace_back(r.data(rec), r.data(rec) + rec.size);
   }
   return out;
-}
-
-std::int32_t getInt(naokit::Memory& m, const std::string& key) {
-  auto i = m.info(key);
-  if (!i || i->sequence == 0) return -1;
-  return m.getData(key).asInt();
 }
 
 }  // namespace

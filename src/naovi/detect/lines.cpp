@@ -1,7 +1,6 @@
 #include "naovi/detect/lines.h"
 
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -13,6 +12,8 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "naovi/geometry/inline_camera.h"
 
 namespace naovi::detect {
 
@@ -59,36 +60,6 @@ void principalAxis(const std::vector<int>& idx, int a, int b, GetP&& get, Eigen:
   }
   *rms = std::sqrt(s / (b - a));
 }
-
-// CameraModel::imageToGround inline, for the many calls of collectPoints: for a camera without lens
-// distortion the same arithmetic in the same order (pixelToRay's pinhole ray, the pose's rotation,
-// the plane's intersection), so the same results. With distortion, and where floating point keeps
-// excess precision (the x87 of the Geode build, where an inline copy rounds differently), it calls
-// the camera model.
-class GroundProjector {
- public:
-  explicit GroundProjector(const geometry::CameraModel& cam)
-      : cam_(cam),
-        pinhole_(FLT_EVAL_METHOD == 0 && !cam.intrinsics().distortion.any()),
-        cx_(cam.intrinsics().cx),
-        cy_(cam.intrinsics().cy),
-        fx_(cam.intrinsics().fx),
-        fy_(cam.intrinsics().fy) {}
-  std::optional<Eigen::Vector2d> imageToGround(double u, double v) const {
-    if (!pinhole_) return cam_.imageToGround(u, v);
-    const Eigen::Vector3d d = cam_.cameraToRobot().linear() * Eigen::Vector3d(1.0, -(u - cx_) / fx_, -(v - cy_) / fy_);
-    const Eigen::Vector3d& t = cam_.cameraToRobot().translation();
-    const double dz = 0.0 - t.z();
-    if (!d.allFinite() || !std::isfinite(dz) || std::abs(d.z()) < 1e-12 || !(dz / d.z() > 0)) return std::nullopt;
-    const double s = dz / d.z();
-    return Eigen::Vector2d(t.x() + s * d.x(), t.y() + s * d.y());
-  }
-
- private:
-  const geometry::CameraModel& cam_;
-  bool pinhole_;
-  double cx_, cy_, fx_, fy_;
-};
 
 template <class Proj>
 GroundPoint groundOf(const Proj& cam, double u, double v) {
@@ -288,7 +259,7 @@ void LineDetector::collectPoints(const FrameContext& ctx) {
   const int step = sg.config().step;
   const int maxGapRows = cfg_.maxGapSamples * step;
   const geometry::CameraModel* cam = ctx.camera;
-  std::optional<GroundProjector> proj;
+  std::optional<geometry::InlineCamera> proj;
   if (cam) proj.emplace(*cam);
   auto len = [&](int i) { return runs[i].end - runs[i].start; };
   auto add = [&](double u, double v) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "naomo/kinematics/camera_matrix.h"
+#include "naovi/geometry/inline_camera.h"
 
 namespace naovi::detect {
 
@@ -58,44 +59,6 @@ void VisualSonar::checkImage(const ImageView& img, const geometry::CameraModel& 
 
 namespace {
 
-// CameraModel::project and imageToGround for the ground plane, inline: for a camera without lens
-// distortion the same arithmetic in the same order as the camera model (the pose's inverse computed
-// once instead of per call), so the same results. With distortion, and where floating point keeps
-// excess precision (the x87 of the Geode build: an inline copy would round differently from the
-// camera model's own functions), it calls the camera model.
-class FastCamera {
- public:
-  explicit FastCamera(const geometry::CameraModel& cam)
-      : cam_(cam),
-        pinhole_(FLT_EVAL_METHOD == 0 && !cam.intrinsics().distortion.any()),
-        inv_(cam.cameraToRobot().inverse()),
-        cx_(cam.intrinsics().cx),
-        cy_(cam.intrinsics().cy),
-        fx_(cam.intrinsics().fx),
-        fy_(cam.intrinsics().fy) {}
-  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p) const {
-    if (!pinhole_) return cam_.project(p);
-    const Eigen::Vector3d r = inv_ * p;
-    if (!(r.x() > 1e-9) || !std::isfinite(r.y()) || !std::isfinite(r.z())) return std::nullopt;
-    return Eigen::Vector2d(cx_ - fx_ * r.y() / r.x(), cy_ - fy_ * r.z() / r.x());
-  }
-  std::optional<Eigen::Vector2d> imageToGround(double u, double v) const {
-    if (!pinhole_) return cam_.imageToGround(u, v);
-    const Eigen::Vector3d d = cam_.cameraToRobot().linear() * Eigen::Vector3d(1.0, -(u - cx_) / fx_, -(v - cy_) / fy_);
-    const Eigen::Vector3d& t = cam_.cameraToRobot().translation();
-    const double dz = 0.0 - t.z();
-    if (!d.allFinite() || !std::isfinite(dz) || std::abs(d.z()) < 1e-12 || !(dz / d.z() > 0)) return std::nullopt;
-    const double s = dz / d.z();
-    return Eigen::Vector2d(t.x() + s * d.x(), t.y() + s * d.y());
-  }
-
- private:
-  const geometry::CameraModel& cam_;
-  bool pinhole_;
-  Eigen::Isometry3d inv_;
-  double cx_, cy_, fx_, fy_;
-};
-
 // The bearings the image covers: ground points of the image border (relative to the camera's heading,
 // so that a camera looking backwards does not wrap), limited to [-maxBearing, maxBearing]. False when
 // no ground between near and far distance is in the image (b0, b1 are then the configured limits).
@@ -106,7 +69,7 @@ __attribute__((noinline)) bool bearingRange(const geometry::CameraModel& cam, co
   const Eigen::Matrix3d& R = cam.cameraToRobot().linear();
   const double heading = std::atan2(R(1, 0), R(0, 0));
   double lo = 1e9, hi = -1e9;
-  const FastCamera fc(cam);
+  const geometry::InlineCamera fc(cam);
   auto consider = [&](double u, double v) {
     const auto g = fc.imageToGround(u, v);
     if (!g) return;
@@ -169,8 +132,8 @@ namespace {
 // progression, each pixel once (consecutive repeats dropped). Calls f(u, v, d) for each pixel (d: the
 // ground distance of the chord's far sample) until f returns false.
 template <class F>
-inline __attribute__((always_inline)) void stepRay(const FastCamera& fc, int W, int H, const VisualSonarConfig& cfg,
-                                                   double q, double bearing, F&& f) {
+inline __attribute__((always_inline)) void stepRay(const geometry::InlineCamera& fc, int W, int H,
+                                                   const VisualSonarConfig& cfg, double q, double bearing, F&& f) {
   const Eigen::Vector2d dir(std::cos(bearing), std::sin(bearing));
   int lastU = -1, lastV = -1;
   bool havePrev = false;
@@ -285,7 +248,7 @@ bool walkPixel(RayState& st, int k, std::uint8_t kind, const VisualSonarConfig& 
 
 void VisualSonar::buildRays(const ImageView& img, const geometry::CameraModel& cam) const {
   ++builds_;
-  const FastCamera fc(cam);
+  const geometry::InlineCamera fc(cam);
   const int oy = img.format == PixelFormat::YUYV ? 0 : 1, ou = img.format == PixelFormat::YUYV ? 1 : 0;
   const int W = cam.intrinsics().width, H = cam.intrinsics().height;
   paths_.resize(static_cast<std::size_t>(cfg_.rays));
@@ -346,7 +309,7 @@ void VisualSonar::scan(const ImageView& img, const color::Classifier& lut, const
 template <class Lut>
 void VisualSonar::walkRays(const ImageView& img, const Lut& lut, const geometry::CameraModel& cam,
                            VisualSonarScan& out) const {
-  const FastCamera fc(cam);
+  const geometry::InlineCamera fc(cam);
   const std::uint8_t* data = img.data;
   for (int i = 0; i < cfg_.rays; ++i) {
     const RayPath& path = paths_[static_cast<std::size_t>(i)];
@@ -391,7 +354,7 @@ void VisualSonar::walkRays(const ImageView& img, const Lut& lut, const geometry:
 template <class Lut>
 void VisualSonar::walkDirect(const ImageView& img, const Lut& lut, const geometry::CameraModel& cam,
                              VisualSonarScan& out) const {
-  const FastCamera fc(cam);
+  const geometry::InlineCamera fc(cam);
   const int W = cam.intrinsics().width, H = cam.intrinsics().height;
   const int oy = img.format == PixelFormat::YUYV ? 0 : 1, ou = img.format == PixelFormat::YUYV ? 1 : 0;
   const std::uint8_t* data = img.data;
