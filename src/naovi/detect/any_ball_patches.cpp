@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "naovi/detect/ball.h"
+
 namespace naovi::detect::anyball {
 
 namespace {
@@ -16,35 +18,16 @@ struct Patch {
   bool used;
 };
 
-// Algebraic (Kasa) circle fit to pts; false when degenerate.
-bool fitCircle(const std::vector<cv::Point2d>& pts, double& cx, double& cy, double& r) {
-  if (pts.size() < 3) return false;
-  double mx = 0, my = 0;
+// The ball detector's algebraic circle fit (naovi/detect/ball.h) on a point list.
+bool fitCircle(const std::vector<cv::Point2d>& pts, std::vector<double>& xs, std::vector<double>& ys, double& cx,
+               double& cy, double& r) {
+  xs.clear();
+  ys.clear();
   for (const auto& p : pts) {
-    mx += p.x;
-    my += p.y;
+    xs.push_back(p.x);
+    ys.push_back(p.y);
   }
-  mx /= pts.size();
-  my /= pts.size();
-  double suu = 0, svv = 0, suv = 0, suuu = 0, svvv = 0, suvv = 0, svuu = 0;
-  for (const auto& p : pts) {
-    const double u = p.x - mx, v = p.y - my;
-    suu += u * u;
-    svv += v * v;
-    suv += u * v;
-    suuu += u * u * u;
-    svvv += v * v * v;
-    suvv += u * v * v;
-    svuu += v * u * u;
-  }
-  const double det = suu * svv - suv * suv;
-  if (std::abs(det) < 1e-9) return false;
-  const double bu = 0.5 * (suuu + suvv), bv = 0.5 * (svvv + svuu);
-  const double uc = (bu * svv - bv * suv) / det, vc = (bv * suu - bu * suv) / det;
-  cx = uc + mx;
-  cy = vc + my;
-  r = std::sqrt(uc * uc + vc * vc + (suu + svv) / pts.size());
-  return std::isfinite(r);
+  return naovi::detect::fitCircle(xs.data(), ys.data(), nullptr, static_cast<int>(pts.size()), cx, cy, r);
 }
 }  // namespace
 
@@ -122,6 +105,7 @@ void findPatchBalls(const cv::Mat& y, const cv::Mat& green, const std::vector<in
   std::stable_sort(patches.begin(), patches.end(), [](const Patch& a, const Patch& b) { return a.area > b.area; });
   int seeds = 0;
   std::vector<cv::Point2d> pts;
+  std::vector<double> xs, ys;
   std::vector<double> angles;
   for (Patch& seed : patches) {
     if (seed.used) continue;
@@ -161,7 +145,7 @@ void findPatchBalls(const cv::Mat& y, const cv::Mat& green, const std::vector<in
       }
     }
     double cx = 0, cy = 0, r = 0;
-    bool ok = fitCircle(pts, cx, cy, r);
+    bool ok = fitCircle(pts, xs, ys, cx, cy, r);
     const std::size_t found = pts.size();
     while (ok && static_cast<int>(pts.size()) * 3 >= cfg.rays && (found - pts.size()) * 4 < found) {
       std::size_t worst = 0;
@@ -176,7 +160,7 @@ void findPatchBalls(const cv::Mat& y, const cv::Mat& green, const std::vector<in
       if (wd <= std::max(1.5, 0.12 * r)) break;
       pts.erase(pts.begin() + static_cast<std::ptrdiff_t>(worst));
       angles.erase(angles.begin() + static_cast<std::ptrdiff_t>(worst));
-      ok = fitCircle(pts, cx, cy, r);
+      ok = fitCircle(pts, xs, ys, cx, cy, r);
     }
     b.points = static_cast<int>(pts.size());
     b.x = ok ? cx : cx0;
