@@ -527,8 +527,8 @@ struct Broker::Impl {
   void publish(Worker& w) {
     try {
       const std::string& b = w.keyBase;
+      // Each group's Cycles key is written last, so that a reader which sees it sees the group's other keys.
       memory->insertData(b + "PeriodUs", Value(w.cfg.periodUs), "broker");
-      memory->insertData(b + "Cycles", Value(static_cast<int>(w.cycleStats.count())), "broker");
       memory->insertData(b + "CycleMeanUs", Value(w.cycleStats.mean()), "broker");
       memory->insertData(b + "CycleP99Us", Value(w.cycleStats.percentile(0.99)), "broker");
       memory->insertData(b + "CycleMaxUs", Value(w.cycleStats.max()), "broker");
@@ -538,13 +538,14 @@ struct Broker::Impl {
         memory->insertData(b + "WakeLatencyP99Us", Value(w.wakeStats.percentile(0.99)), "broker");
         memory->insertData(b + "WakeLatencyMaxUs", Value(w.wakeStats.max()), "broker");
       }
+      memory->insertData(b + "Cycles", Value(static_cast<int>(w.cycleStats.count())), "broker");
       for (Task* t : w.tasks) {
         if (!t->active.load()) continue;
-        memory->insertData(t->keyBase + "Cycles", Value(static_cast<int>(t->stats.count())), "broker");
         memory->insertData(t->keyBase + "MeanUs", Value(t->stats.mean()), "broker");
         memory->insertData(t->keyBase + "P99Us", Value(t->stats.percentile(0.99)), "broker");
         memory->insertData(t->keyBase + "MaxUs", Value(t->stats.max()), "broker");
         memory->insertData(t->keyBase + "DeadlineMisses", Value(static_cast<int>(t->misses)), "broker");
+        memory->insertData(t->keyBase + "Cycles", Value(static_cast<int>(t->stats.count())), "broker");
       }
     } catch (const std::exception& e) {
       report("thread " + w.cfg.name + ": publishing timing failed: " + e.what());
