@@ -315,17 +315,18 @@ class NaoViModule : public naokit::Module {
       b[5 + 2 * i] = used ? static_cast<float>(fb.v[static_cast<std::size_t>(i)]) : -1.0f;
     }
     pc.boundary.write(b, kBoundaryFloats, img.timestamp_us);
-    pc.runs.write(segp->runCount());
-    pc.blobs.write(pc.blobsOf.blobCount());
-    pc.samples.write(static_cast<std::int32_t>(segp->samples()));
-    pc.stampMs.write(static_cast<float>(static_cast<double>(img.timestamp_us) * 1e-3));
-    pc.timeUs.write(static_cast<float>(us));
-    if (source != pc.lastPose) pc.pose.write(pc.lastPose = source);
-    pc.skippedOut.write(static_cast<std::int32_t>(pc.nSkipped));
+    const std::int64_t t = img.timestamp_us;
+    pc.runs.write(segp->runCount(), t);
+    pc.blobs.write(pc.blobsOf.blobCount(), t);
+    pc.samples.write(static_cast<std::int32_t>(segp->samples()), t);
+    pc.stampMs.write(static_cast<float>(static_cast<double>(t) * 1e-3), t);
+    pc.timeUs.write(static_cast<float>(us), t);
+    if (source != pc.lastPose) pc.pose.write(pc.lastPose = source, t);
+    pc.skippedOut.write(static_cast<std::int32_t>(pc.nSkipped), t);
     ++pc.nFrames;
     // Written last: a reader that sees FrameSequence/Frames change sees this frame's results.
-    pc.sequence.write(static_cast<std::int32_t>(blob.sequence));
-    pc.framesOut.write(static_cast<std::int32_t>(pc.nFrames));
+    pc.sequence.write(static_cast<std::int32_t>(blob.sequence), t);
+    pc.framesOut.write(static_cast<std::int32_t>(pc.nFrames), t);
   }
 
   // ===== DETECTION PIPELINE HOOK =====
@@ -355,7 +356,7 @@ class NaoViModule : public naokit::Module {
       jf.height = img.height;
       pc.json = naovi::detect::perceptsToJson(p, jf);
       if (pc.json.size() > kPerceptsBytes) pc.json = "{\"error\": \"percepts longer than the key's capacity\"}";
-      pc.percepts.write(pc.json);
+      pc.percepts.write(pc.json, img.timestamp_us);
       const float ball[5] = {p.ball ? 1.0f : 0.0f, p.ball ? static_cast<float>(p.ball->u) : 0.0f,
                              p.ball ? static_cast<float>(p.ball->v) : 0.0f,
                              p.ball ? static_cast<float>(p.ball->radius) : 0.0f,
@@ -369,7 +370,8 @@ class NaoViModule : public naokit::Module {
       std::fprintf(stderr, "%s: %s (detection off for this camera)\n", name().c_str(), msg.c_str());
     }
     pc.detectUs.write(
-        static_cast<float>(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count()));
+        static_cast<float>(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count()),
+        img.timestamp_us);
     return !pc.detectFailed;
   }
 

@@ -604,6 +604,10 @@ TEST(NaoViModule, OutputOnRenderedFramesEqualsTheLibrary) {
     const auto pj = naovi::detect::parseJson(json, "NaoVi/Top/Percepts");
     EXPECT_EQ(pj.num("index"), i) << json;
     if (m.getData("NaoVi/Top/Ball").asFloatVector()[0] == 1.0f) ++balls;
+    // Every key of this frame carries the frame's capture time, not the time it was written.
+    for (const char* k : {"Horizon", "FieldBoundary", "Runs", "Blobs", "Samples", "FrameTimestampMs", "TimeUs",
+                          "Skipped", "FrameSequence", "Frames", "Percepts", "Ball", "DetectUs"})
+      EXPECT_EQ(m.info(std::string("NaoVi/Top/") + k)->timestamp_us, images[i].timestamp_us) << k << ", frame " << i;
   }
   EXPECT_EQ(m.info("NaoVi/Top/DetectError")->sequence, 0u) << m.getData("NaoVi/Top/DetectError").asString();
   EXPECT_GT(balls, 0) << "the pipeline saw the rendered ball (1 m ahead) in no frame";
