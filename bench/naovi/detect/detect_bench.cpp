@@ -1,6 +1,8 @@
 // The whole NaoVi pipeline on QVGA frames, with the split per stage, against a baseline in the same
 // run: classifying every pixel and the run-length segmentation of the whole image (the thesis's
-// table 8.1 baseline).
+// table 8.1 baseline). Two stages also against their own baselines: the visual sonar's direct walk
+// on the moving camera against VisualSonar::scanReference, and the robot detector's BitLut mask rows
+// against the class-index rows of any other classifier.
 //
 // Scenes (rendered 2009 field, Nao V3 camera 0.5 m high, one LUT for all):
 //   ball_robot    ball at 1.1 m, one cylinder robot at 2.1 m (the figure of the earlier versions)
@@ -26,6 +28,8 @@
 #include <vector>
 
 #include "naovi/detect/pipeline.h"
+#include "naovi/detect/robots.h"
+#include "naovi/detect/visual_sonar.h"
 #include "naovi/render/renderer.h"
 #include "naovi/render/robot_views.h"
 
@@ -144,6 +148,65 @@ void BM_BaselineWholeImageRunLength(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BaselineWholeImageRunLength);
+
+// The visual sonar on the moving camera (a new camera model every frame: the direct walk) against
+// its plain reference (the camera model's own functions, every ray pixel projected), same frames.
+void sonarMoving(benchmark::State& state, bool reference) {
+  const Scene& sc = scene(4);  // moving
+  const detect::VisualSonar sonar(detect::VisualSonarConfig{}, lut());
+  detect::VisualSonarScan out;
+  const ImageView v = sc.img.view();
+  std::size_t f = 0;
+  for (auto _ : state) {
+    const geometry::CameraModel& cam = sc.cams[f++ % sc.cams.size()];
+    reference ? sonar.scanReference(v, lut(), cam, out) : sonar.scan(v, lut(), cam, out);
+    benchmark::DoNotOptimize(out.rays.data());
+  }
+}
+void BM_SonarMovingDirect(benchmark::State& state) { sonarMoving(state, false); }
+void BM_SonarMovingReference(benchmark::State& state) { sonarMoving(state, true); }
+BENCHMARK(BM_SonarMovingDirect);
+BENCHMARK(BM_SonarMovingReference);
+
+// The robot detector with the BitLut (window and probe rows as class masks, team-free stretches
+// skipped) against the class-index rows that every other classifier gets (the detector's path before
+// the mask fast path; this classifier answers as the BitLut through its index rows), same frame.
+class IndexRowsLut final : public color::Classifier {
+ public:
+  explicit IndexRowsLut(const color::BitLut& l) : l_(l) { setClasses(l.classes(), l.priorityOrder()); }
+  color::ClassMask mask(std::uint8_t y, std::uint8_t u, std::uint8_t v) const override { return l_.mask(y, u, v); }
+  std::uint8_t classIndex(std::uint8_t y, std::uint8_t u, std::uint8_t v) const override {
+    return l_.classIndex(y, u, v);
+  }
+  void classifyRow(const std::uint8_t* row, int width, PixelFormat format, std::uint8_t* out,
+                   color::ClassOutput what = color::ClassOutput::Index) const override {
+    l_.classifyRow(row, width, format, out, what);
+  }
+
+ private:
+  const color::BitLut& l_;
+};
+void robots(benchmark::State& state, bool indexRows) {
+  const Scene& sc = scene(static_cast<int>(state.range(0)));
+  state.SetLabel(sc.name);
+  detect::Pipeline pl(320, 240, lut());
+  const ImageView v = sc.img.view();
+  pl.process(v, &sc.cams[0]);
+  detect::FrameContext ctx = pl.context();
+  ctx.image = &v;
+  const IndexRowsLut rows(lut());
+  if (indexRows) ctx.lut = &rows;
+  detect::RobotDetector det;
+  detect::Percepts p;
+  for (auto _ : state) {
+    det.detect(ctx, p);
+    benchmark::DoNotOptimize(p.robots.data());
+  }
+}
+void BM_RobotsBitLutMasks(benchmark::State& state) { robots(state, false); }
+void BM_RobotsIndexRows(benchmark::State& state) { robots(state, true); }
+BENCHMARK(BM_RobotsBitLutMasks)->Arg(0)->Arg(1);
+BENCHMARK(BM_RobotsIndexRows)->Arg(0)->Arg(1);
 
 // The frames callgrind counts (toggle-collect on this function).
 __attribute__((noinline)) int countedFrames(detect::Pipeline& pl, const Scene& sc, int frames, int& robots) {

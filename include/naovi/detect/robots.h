@@ -25,7 +25,11 @@
 //    each cluster by the majority of its training labels, and classifies by the nearest centre.
 //
 // Hot path: after the first frames (buffers grown to the largest window and run count seen) detect()
-// allocates nothing. Robot side: OpenCV core and imgproc only (the view classifier's k-means).
+// allocates nothing. With a BitLut the window and probe rows are classified as class masks (the LUT's
+// fastest row path) and stretches of pixels without the team colour's bit are skipped eight at a time;
+// the class indices (the priority rule) are looked up only where a team bit is set. Other
+// classifiers go through their class-index rows; both give the same candidates.
+// Robot side: OpenCV core and imgproc only (the view classifier's k-means).
 #pragma once
 
 #include <array>
@@ -33,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "naovi/color/lut.h"
 #include "naovi/detect/context.h"
 #include "naovi/detect/percepts.h"
 
@@ -120,7 +125,11 @@ class RobotDetector {
     int area;
     int firstRun;  // its first run in scan order (the start of its outer border)
   };
-  bool grow(const FrameContext& ctx, const Box& b, RobotCandidate& out);
+  // bit: the frame's LUT when it is a BitLut (rows classified as masks: the fast path), else null.
+  bool grow(const FrameContext& ctx, const color::BitLut* bit, const Box& b, RobotCandidate& out);
+  template <bool kMask>
+  void rowRuns(const std::uint8_t* c, int ww, int v, const color::Classifier& lut, scan::ClassIndex cls, int& prevFirst,
+               int& prevEnd);
   int find(int i);
   RobotConfig cfg_;
   std::vector<Box> boxes_;

@@ -81,7 +81,7 @@ class VisualSonar {
   // walks the rays directly, stepping and classifying their pixels up to each ray's obstacle (a
   // moving camera: every frame); when the next frame has the same camera model the rays' pixels are
   // kept, and later frames cost one classification per ray pixel. Ground points are computed only
-  // where needed, with the camera model's arithmetic inline (FastCamera in visual_sonar.cpp). The
+  // where needed, with the camera model's arithmetic inline (geometry::InlineCamera). The
   // result is the same either way (scanReference is the plain version that projects every frame with
   // the camera model's own functions). The cache makes scan() not thread-safe: one VisualSonar per
   // thread.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -146,7 +147,7 @@ double outerBorderLength(const std::uint8_t* mask, int stride, int u, int v, dou
   // neighbour, the first non-zero neighbour is the border's last pixel (i1).
   int d1 = -1;
   for (int k = 0; k < 8; ++k) {
-    const int d = (4 - k + 8) % 8;
+    const int d = (4 - k + 8) & 7;  // the operands are non-negative: & 7 is % 8
     if (at(u + kDu[d], v + kDv[d])) {
       d1 = d;
       break;
@@ -161,7 +162,7 @@ double outerBorderLength(const std::uint8_t* mask, int stride, int u, int v, dou
   for (;;) {
     int d = -1;
     for (int k = 1; k <= 8; ++k) {
-      const int dd = (from + k) % 8;
+      const int dd = (from + k) & 7;
       if (at(cu + kDu[dd], cv + kDv[dd])) {
         d = dd;
         break;
@@ -172,7 +173,7 @@ double outerBorderLength(const std::uint8_t* mask, int stride, int u, int v, dou
     if (nu == u && nv == v && cu == u1 && cv == v1) break;
     cu = nu;
     cv = nv;
-    from = (d + 4) % 8;
+    from = (d + 4) & 7;
   }
   return len;
 }
@@ -186,7 +187,52 @@ int RobotDetector::find(int i) {
   return i;
 }
 
-bool RobotDetector::grow(const FrameContext& ctx, const Box& b, RobotCandidate& out) {
+namespace {
+// The class bit of a 1-based class index (0 for no class).
+color::ClassMask bitOf(scan::ClassIndex c) {
+  return c == 0 ? color::ClassMask{0} : static_cast<color::ClassMask>(1u << (c - 1));
+}
+}  // namespace
+
+// The runs of class `cls` in one window row c[0 .. ww) (class indices, or with kMask class masks whose
+// index is lut.indexOfMask), appended to runs_ and joined (8-connected) to the previous row's runs
+// runs_[prevFirst .. prevEnd).
+template <bool kMask>
+void RobotDetector::rowRuns(const std::uint8_t* c, int ww, int v, const color::Classifier& lut, scan::ClassIndex cls,
+                            int& prevFirst, int& prevEnd) {
+  const std::uint64_t bits = 0x0101010101010101ull * bitOf(cls);
+  auto is = [&](std::uint8_t x) { return kMask ? lut.indexOfMask(x) == cls : x == cls; };
+  const int first = static_cast<int>(runs_.size());
+  int q = prevFirst;  // runs of the previous row are in start order
+  for (int u = 0; u < ww;) {
+    if (kMask) {
+      // Eight masks at a time while none has the class's bit (no pixel of the class among them).
+      for (std::uint64_t w; u + 8 <= ww; u += 8) {
+        std::memcpy(&w, c + u, 8);
+        if (w & bits) break;
+      }
+      if (u >= ww) break;
+    }
+    if (!is(c[u])) {
+      ++u;
+      continue;
+    }
+    const int start = u;
+    while (u < ww && is(c[u])) ++u;
+    const int idx = static_cast<int>(runs_.size());
+    runs_.push_back({v, start, u - 1, idx});
+    // 8-connected: the previous row's runs with start <= end + 1 and end >= start - 1.
+    while (q < prevEnd && runs_[static_cast<std::size_t>(q)].end < start - 1) ++q;
+    for (int r = q; r < prevEnd && runs_[static_cast<std::size_t>(r)].start <= u; ++r) {
+      const int ra = find(r), rb = find(idx);
+      if (ra != rb) runs_[static_cast<std::size_t>(std::max(ra, rb))].parent = std::min(ra, rb);
+    }
+  }
+  prevFirst = first;
+  prevEnd = static_cast<int>(runs_.size());
+}
+
+bool RobotDetector::grow(const FrameContext& ctx, const color::BitLut* bit, const Box& b, RobotCandidate& out) {
   const ImageView& img = *ctx.image;
   const color::Classifier& lut = *ctx.lut;
   const int W = img.width, H = img.height;
@@ -213,28 +259,15 @@ bool RobotDetector::grow(const FrameContext& ctx, const Box& b, RobotCandidate& 
   runs_.clear();
   int prevFirst = 0, prevEnd = 0;
   for (int v = 0; v < wh; ++v) {
-    lut.classifyRow(img.row(v0 + v) + 2 * ua, classified, img.format, row_.data());
+    const std::uint8_t* row = img.row(v0 + v) + 2 * ua;
     const std::uint8_t* c = row_.data() + (u0 - ua);
-    const int first = static_cast<int>(runs_.size());
-    int q = prevFirst;  // runs of the previous row are in start order
-    for (int u = 0; u < ww;) {
-      if (c[u] != b.cls) {
-        ++u;
-        continue;
-      }
-      const int start = u;
-      while (u < ww && c[u] == b.cls) ++u;
-      const int idx = static_cast<int>(runs_.size());
-      runs_.push_back({v, start, u - 1, idx});
-      // 8-connected: the previous row's runs with start <= end + 1 and end >= start - 1.
-      while (q < prevEnd && runs_[static_cast<std::size_t>(q)].end < start - 1) ++q;
-      for (int r = q; r < prevEnd && runs_[static_cast<std::size_t>(r)].start <= u; ++r) {
-        const int ra = find(r), rb = find(idx);
-        if (ra != rb) runs_[static_cast<std::size_t>(std::max(ra, rb))].parent = std::min(ra, rb);
-      }
+    if (bit) {
+      bit->classifyRow(row, classified, img.format, row_.data(), color::ClassOutput::Mask);
+      rowRuns<true>(c, ww, v, lut, b.cls, prevFirst, prevEnd);
+    } else {
+      lut.classifyRow(row, classified, img.format, row_.data());
+      rowRuns<false>(c, ww, v, lut, b.cls, prevFirst, prevEnd);
     }
-    prevFirst = first;
-    prevEnd = static_cast<int>(runs_.size());
   }
   // Components: area and first run (the smallest run index of a component is its root).
   const int nr = static_cast<int>(runs_.size());
@@ -397,6 +430,7 @@ void RobotDetector::detect(const FrameContext& ctx, Percepts& out, const RobotVi
   out.robots.clear();
   cands_.clear();
   if (!ctx.lut) return;
+  const auto* bit = dynamic_cast<const color::BitLut*>(ctx.lut);
   const scan::ScanlineSegmenter& sg = *ctx.scan;
   const int minLen = cfg_.minSeedSamples * sg.config().step;
   boxes_.clear();
@@ -422,16 +456,32 @@ void RobotDetector::detect(const FrameContext& ctx, Percepts& out, const RobotVi
     // The boundary row at each probed column, once per frame.
     bnd_.clear();
     for (int u = 0; u < W; u += cfg_.seedColStep) bnd_.push_back(ctx.boundary->at(u + 0.5));
+    const color::ClassMask team = static_cast<color::ClassMask>(bitOf(ctx.ids.red) | bitOf(ctx.ids.robotblue));
+    const std::uint64_t teamWord = 0x0101010101010101ull * team;
+    const int skipCols = (8 + cfg_.seedColStep - 1) / cfg_.seedColStep;  // the probed columns in [u, u + 8)
     for (int v = std::max(0, static_cast<int>(top)); v < static_cast<int>(bottom) && v < img.height;
          v += cfg_.seedRowStep) {
-      lut.classifyRow(img.row(v), W, img.format, row_.data());  // the row fast path
+      // The row fast path: masks with a BitLut (a pixel without a team bit has no team class).
+      if (bit)
+        bit->classifyRow(img.row(v), W, img.format, row_.data(), color::ClassOutput::Mask);
+      else
+        lut.classifyRow(img.row(v), W, img.format, row_.data());
       int start = -1;
       scan::ClassIndex cur = 0;
-      for (int u = 0; u <= W; u += cfg_.seedColStep) {
+      std::size_t k = 0;  // u / seedColStep
+      for (int u = 0; u <= W; u += cfg_.seedColStep, ++k) {
+        if (bit && cur == 0) {
+          // Outside a run, the probed columns of eight masks without a team bit change nothing.
+          for (std::uint64_t w; u + 8 <= W; u += skipCols * cfg_.seedColStep, k += skipCols) {
+            std::memcpy(&w, row_.data() + u, 8);
+            if (w & teamWord) break;
+          }
+        }
         scan::ClassIndex c = 0;
-        if (u < W && v < bnd_[static_cast<std::size_t>(u / cfg_.seedColStep)]) {
+        if (u < W) {
           c = row_[static_cast<std::size_t>(u)];
-          if (c != ctx.ids.red && c != ctx.ids.robotblue) c = 0;
+          if (bit) c = (c & team) ? lut.indexOfMask(c) : 0;
+          if ((c != ctx.ids.red && c != ctx.ids.robotblue) || !(v < bnd_[k])) c = 0;
         }
         if (c != cur) {
           if (cur != 0 && u - start >= cfg_.minSeedSamples * cfg_.seedColStep)
@@ -480,7 +530,7 @@ void RobotDetector::detect(const FrameContext& ctx, Percepts& out, const RobotVi
   for (const Box& b : boxes_) {
     if (static_cast<int>(cands_.size()) >= cfg_.maxCandidates) break;
     RobotCandidate c;
-    if (!grow(ctx, b, c)) continue;
+    if (!grow(ctx, bit, b, c)) continue;
     // A second seed box inside an accepted robot is the same robot.
     bool dup = false;
     for (const RobotCandidate& o : cands_)

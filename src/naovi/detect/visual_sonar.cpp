@@ -82,9 +82,8 @@ __attribute__((noinline)) bool bearingRange(const geometry::CameraModel& cam, co
   const int step = std::max(1, std::min(W, H) / 32);
   for (int u = 0; u <= W; u += step) {
     consider(u, H - 0.5);
-    for (int v = 0; v <= H; v += step) {
-      if (u == 0 || u + step > W) consider(u == 0 ? 0.5 : W - 0.5, v);
-    }
+    if (u == 0 || u + step > W)
+      for (int v = 0; v <= H; v += step) consider(u == 0 ? 0.5 : W - 0.5, v);
   }
   for (int v = 0; v <= H; v += step) consider(W / 2.0, v);
   const bool anyGround = lo <= hi;
@@ -128,14 +127,38 @@ std::array<double, 29> cameraKey(const ImageView& img, const geometry::CameraMod
 
 namespace {
 
+// std::ceil and std::floor for values well inside the int range, as ints. Without excess precision
+// through integer truncation (the same results; std::ceil and std::floor are library calls or long
+// sequences on x86-64 without SSE4.1); with it (x87) the library functions, which round their
+// argument to double first.
+inline int ceilInt(double x) {
+#if FLT_EVAL_METHOD == 0
+  const int i = static_cast<int>(x);
+  return i + (i < x);
+#else
+  return static_cast<int>(std::ceil(x));
+#endif
+}
+inline int floorInt(double x) {
+#if FLT_EVAL_METHOD == 0
+  const int i = static_cast<int>(x);
+  return i - (i > x);
+#else
+  return static_cast<int>(std::floor(x));
+#endif
+}
+
 // The pixels of one ray in scanReference's order: chords between ground samples in a geometric
 // progression, each pixel once (consecutive repeats dropped). Calls f(u, v, d) for each pixel (d: the
-// ground distance of the chord's far sample) until f returns false.
+// ground distance of the chord's far sample) until f returns false. lastU, lastV: the last pixel
+// passed to f (-1 before the first).
 template <class F>
 inline __attribute__((always_inline)) void stepRay(const geometry::InlineCamera& fc, int W, int H,
-                                                   const VisualSonarConfig& cfg, double q, double bearing, F&& f) {
+                                                   const VisualSonarConfig& cfg, double q, double bearing, int& lastU,
+                                                   int& lastV, F&& f) {
   const Eigen::Vector2d dir(std::cos(bearing), std::sin(bearing));
-  int lastU = -1, lastV = -1;
+  lastU = -1;
+  lastV = -1;
   bool havePrev = false;
   Eigen::Vector2d prev(0, 0);
   double d = cfg.nearDistance;
@@ -148,8 +171,6 @@ inline __attribute__((always_inline)) void stepRay(const geometry::InlineCamera&
     }
     if (havePrev) {
       const Eigen::Vector2d a = prev, b = *p;
-      const double len = std::max(std::abs(b.x() - a.x()), std::abs(b.y() - a.y()));
-      const int n = static_cast<int>(std::ceil(std::min(len, 4.0 * (W + H))));
       // Only the steps near the part of the chord inside the image (most of a far chord lies outside):
       // the parameter range where a + (b - a) s is in [0, W) x [0, H), widened by two steps, so that the
       // in-image test below decides exactly as on every step.
@@ -164,16 +185,37 @@ inline __attribute__((always_inline)) void stepRay(const geometry::InlineCamera&
         lo = std::max(lo, std::min(s0, s1));
         hi = std::min(hi, std::max(s0, s1));
       }
+#if FLT_EVAL_METHOD == 0
+      // Far outside the image: the test below fails for any step count (4 / max(n, 1) <= 4).
+      if (hi < lo - 4.0) {
+        prev = *p;
+        havePrev = true;
+        continue;
+      }
+#endif
+      const double len = std::max(std::abs(b.x() - a.x()), std::abs(b.y() - a.y()));
+      const int n = ceilInt(std::min(len, 4.0 * (W + H)));
       if (hi >= lo - 4.0 / std::max(n, 1)) {
-        const int tFirst = std::max(1, static_cast<int>(std::floor(lo * n)) - 2);
-        const int tLast = std::min(n, static_cast<int>(std::ceil(hi * n)) + 2);
+        // lo <= hi + 4 / n <= 5 and hi >= -4 / n here: lo * n and hi * n are small.
+        const int tFirst = std::max(1, floorInt(lo * n) - 2);
+        const int tLast = std::min(n, ceilInt(hi * n) + 2);
 #if FLT_EVAL_METHOD == 0
         // c = a + (b - a) * (t / n) per coordinate, as scanReference's vector expression rounds it.
+        // Each coordinate is monotonic in t (t / n, the product and the sum each round monotonically),
+        // so the steps inside the image are one interval [tA, tB]: found from both ends, then stepped
+        // without the test.
         const double ax = a.x(), ay = a.y(), dx = b.x() - a.x(), dy = b.y() - a.y(), nd = n, Wd = W, Hd = H;
-        for (int t = tFirst; t <= tLast; ++t) {
+        auto inside = [&](int t) {
           const double st = static_cast<double>(t) / nd;
           const double cx = ax + dx * st, cy = ay + dy * st;
-          if (!(cx >= 0 && cy >= 0 && cx < Wd && cy < Hd)) continue;
+          return cx >= 0 && cy >= 0 && cx < Wd && cy < Hd;
+        };
+        int tA = tFirst, tB = tLast;
+        while (tA <= tB && !inside(tA)) ++tA;
+        while (tB > tA && !inside(tB)) --tB;
+        for (int t = tA; t <= tB; ++t) {
+          const double st = static_cast<double>(t) / nd;
+          const double cx = ax + dx * st, cy = ay + dy * st;
           const int u = static_cast<int>(cx), v = static_cast<int>(cy);
 #else
         // Excess precision (x87): scanReference's own expression, so that it rounds alike.
@@ -262,7 +304,8 @@ void VisualSonar::buildRays(const ImageView& img, const geometry::CameraModel& c
     path.bearing_rad = rayBearing(b0, b1, i, cfg_.rays);  // bin centres
     path.first = static_cast<int>(pixels_.size());
     if (!anyGround_) continue;
-    stepRay(fc, W, H, cfg_, q, path.bearing_rad, [&](int u, int v, double d) {
+    int lastU = 0, lastV = 0;
+    stepRay(fc, W, H, cfg_, q, path.bearing_rad, lastU, lastV, [&](int u, int v, double d) {
       if (path.count == 0) {
         const auto g = fc.imageToGround(u + 0.5, v + 0.5);
         path.seenFrom = g ? g->norm() : d;
@@ -332,15 +375,20 @@ void VisualSonar::walkRays(const ImageView& img, const Lut& lut, const geometry:
       return state[k] == 1 ? &gp[k] : nullptr;
     };
     RayState st;
-    bool done = false;
-    for (int k = 0; k < path.count && !done; ++k) {
+    auto kindAt = [&](int k) {
       const RayPixel& p = px[k];
-      const std::uint8_t kind = kind_[lut.classIndex(data[p.yOff], data[p.cOff], data[p.cOff + 2])];
-      if (kind == 1 && !st.white && st.run == 0) {  // field after field: nothing changes
+      return kind_[lut.classIndex(data[p.yOff], data[p.cOff], data[p.cOff + 2])];
+    };
+    for (int k = 0; k < path.count; ++k) {
+      std::uint8_t kind = kindAt(k);
+      if (kind == 1 && !st.white && st.run == 0) {
+        // Field after field: nothing changes; the field pixels that follow in one tight loop.
+        while (k + 1 < path.count && (kind = kindAt(k + 1)) == 1) ++k;
         st.last = k;
-        continue;
+        if (k + 1 >= path.count) break;
+        ++k;  // not field: decided below
       }
-      done = walkPixel(st, k, kind, cfg_, ground, ray);
+      if (walkPixel(st, k, kind, cfg_, ground, ray)) break;
     }
     if (ray.obstacle) {
       ray.obstaclePixel = Eigen::Vector2d(px[st.runAt].u + 0.5, px[st.runAt].v + 0.5);
@@ -388,31 +436,33 @@ void VisualSonar::walkDirect(const ImageView& img, const Lut& lut, const geometr
     auto ground = [&](int j) -> const Eigen::Vector3d* {
       return groundOf(j == k ? cur : j == st.whiteAt ? white : start);
     };
-    bool done = false;
+    bool done = false, calm = true;  // calm: no white run, no obstacle run (st.white, st.run)
+    int lastU = 0, lastV = 0;
     stepRay(
-        fc, W, H, cfg_, q, ray.bearing_rad, [&](int u, int v, double d) __attribute__((always_inline)) {
+        fc, W, H, cfg_, q, ray.bearing_rad, lastU, lastV, [&](int u, int v, double d) __attribute__((always_inline)) {
           const int rowOff = v * stride;
           const int cOff = rowOff + 4 * static_cast<int>(static_cast<unsigned>(u) >> 1) + ou;
           const std::uint8_t kind = kind_[lut.classIndex(data[rowOff + 2 * u + oy], data[cOff], data[cOff + 2])];
-          cur.u = u;
-          cur.v = v;
-          cur.state = 0;
           if (k == 0) {
             ray.seen = true;
+            cur = Px{u, v, 0, {0, 0, 0}};
             const Eigen::Vector3d* g = groundOf(cur);
             ray.seenFrom = g ? g->z() : d;
           }
-          if (kind == 1 && !st.white && st.run == 0) {  // field after field: nothing changes
-            st.last = k++;
+          if (kind == 1 && calm) {  // field after field: nothing changes (st.last is not used here)
+            ++k;
             return true;
           }
+          if (k != 0) cur = Px{u, v, 0, {0, 0, 0}};
           done = walkPixel(st, k, kind, cfg_, ground, ray);
+          calm = !st.white && st.run == 0;
           if (st.whiteAt == k) white = cur;  // a white run starts here
           if (st.runAt == k) start = cur;    // an obstacle run starts here
           ++k;
           return !done;
         });
     if (!ray.seen) continue;
+    if (cur.u != lastU || cur.v != lastV) cur = Px{lastU, lastV, 0, {0, 0, 0}};  // the last pixel (field)
     if (ray.obstacle) {
       const Px& r = st.runAt == k - 1 ? cur : st.runAt == st.whiteAt ? white : start;
       ray.obstaclePixel = Eigen::Vector2d(r.u + 0.5, r.v + 0.5);
@@ -563,11 +613,12 @@ void ObstacleMemory::predict(const Eigen::Vector3d& o, double dt) {
 }
 
 void ObstacleMemory::update(const VisualSonarScan& scan, double halfWidth) {
-  for (const SonarRay& r : scan.rays) {
-    if (!r.seen) continue;
-    for (Point& p : points_) {
-      const double d = p.position.norm();
-      const double db = std::abs(wrap(std::atan2(p.position.y(), p.position.x()) - r.bearing_rad));
+  // Each point's distance and bearing once, then the rays (the same products in the same order).
+  for (Point& p : points_) {
+    const double d = p.position.norm(), b = std::atan2(p.position.y(), p.position.x());
+    for (const SonarRay& r : scan.rays) {
+      if (!r.seen) continue;
+      const double db = std::abs(wrap(b - r.bearing_rad));
       if (db <= halfWidth && d >= r.seenFrom && d + cfg_.clearMargin < r.freeTo) p.confidence *= cfg_.clearFactor;
     }
   }

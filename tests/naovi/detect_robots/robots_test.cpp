@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -284,6 +285,116 @@ TEST(Robots, OuterBorderLengthEqualsOpenCvContours) {
     }
   }
   EXPECT_GT(compared, 300);
+}
+
+// Any classifier but a BitLut: the detector classifies its rows as class indices (the path every LUT
+// took before the BitLut's mask fast path). This one answers as the BitLut it wraps, one pixel at a
+// time (BitLut::classifyRowReference).
+class IndexRowsLut final : public color::Classifier {
+ public:
+  explicit IndexRowsLut(const color::BitLut& lut) : lut_(lut) { setClasses(lut.classes(), lut.priorityOrder()); }
+  color::ClassMask mask(std::uint8_t y, std::uint8_t u, std::uint8_t v) const override { return lut_.mask(y, u, v); }
+  std::uint8_t classIndex(std::uint8_t y, std::uint8_t u, std::uint8_t v) const override {
+    return lut_.classIndex(y, u, v);
+  }
+  void classifyRow(const std::uint8_t* row, int width, PixelFormat format, std::uint8_t* out,
+                   color::ClassOutput what = color::ClassOutput::Index) const override {
+    lut_.classifyRowReference(row, width, format, out, what);
+  }
+
+ private:
+  const color::BitLut& lut_;
+};
+
+void expectSameCandidates(const std::vector<RobotCandidate>& a, const std::vector<RobotCandidate>& b,
+                          const std::string& where) {
+  ASSERT_EQ(a.size(), b.size()) << where;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const RobotCandidate &x = a[i], &y = b[i];
+    SCOPED_TRACE(where + ", candidate " + std::to_string(i));
+    EXPECT_EQ(x.percept.team, y.percept.team);
+    EXPECT_EQ(x.percept.view, y.percept.view);
+    EXPECT_EQ(x.percept.uMin, y.percept.uMin);
+    EXPECT_EQ(x.percept.vMin, y.percept.vMin);
+    EXPECT_EQ(x.percept.uMax, y.percept.uMax);
+    EXPECT_EQ(x.percept.vMax, y.percept.vMax);
+    EXPECT_EQ(x.percept.ground.valid, y.percept.ground.valid);
+    EXPECT_EQ(x.percept.ground.position, y.percept.ground.position);
+    EXPECT_EQ(x.percept.ground.sigma, y.percept.ground.sigma);
+    const RobotFeatures &f = x.features, &g = y.features;
+    EXPECT_EQ(f.area, g.area);
+    EXPECT_EQ(f.perimeter, g.perimeter);
+    EXPECT_EQ(f.cu, g.cu);
+    EXPECT_EQ(f.cv, g.cv);
+    EXPECT_EQ(f.aspect, g.aspect);
+    EXPECT_EQ(f.circularity, g.circularity);
+    EXPECT_EQ(f.density, g.density);
+    EXPECT_EQ(f.axisAngle, g.axisAngle);
+    EXPECT_EQ(f.elongation, g.elongation);
+    EXPECT_EQ(f.relArea, g.relArea);
+    EXPECT_EQ(f.relWidth, g.relWidth);
+    EXPECT_EQ(f.relHeight, g.relHeight);
+    EXPECT_EQ(f.components, g.components);
+    EXPECT_EQ(x.regionUMin, y.regionUMin);
+    EXPECT_EQ(x.regionVMin, y.regionVMin);
+    EXPECT_EQ(x.regionUMax, y.regionUMax);
+    EXPECT_EQ(x.regionVMax, y.regionVMax);
+    EXPECT_EQ(x.footFound, y.footFound);
+  }
+}
+
+// The BitLut's mask fast path (window and probe rows as class masks, stretches without the team bit
+// skipped) against the class-index rows on rendered frames: the same candidates, field by field.
+// Also with overlapping classes (orange over part of red: a pixel there has the red bit but is
+// orange by the class order) and with a priority order that puts red first.
+TEST(Robots, MaskFastPathEqualsIndexRows) {
+#if defined(__i386__) || defined(__SANITIZE_ADDRESS__)
+  const int frames = 4;  // qemu emulates the x87 in software: a rendered frame takes seconds
+#else
+  const int frames = 12;
+#endif
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uni(0, 1);
+  int candidates = 0;
+  for (int i = 0; i < frames; ++i) {
+    render::Scene s;
+    s.hasBall = i % 3 == 0;
+    s.observer = Eigen::Vector3d(-2 + 2.5 * uni(rng), -1 + 2 * uni(rng), (uni(rng) - 0.5) * 1.0);
+    s.effects.noiseSigma = 2;
+    s.effects.blurPasses = i % 2;
+    s.effects.seed = 100 + static_cast<std::uint32_t>(i);
+    std::vector<render::PosedRobot> robots;
+    for (int k = 0; k < 1 + i % 3; ++k) {
+      const double dist = 0.6 + 2.4 * uni(rng), a = s.observer.z() + (uni(rng) - 0.5) * 0.8;
+      robots.push_back({s.observer.head<2>() + dist * Eigen::Vector2d(std::cos(a), std::sin(a)), uni(rng) * 2 * kPi,
+                        uni(rng) < 0.5 ? render::Red : render::RobotBlue});
+    }
+    std::vector<render::PaintedRobot> painted;
+    const auto f = robotFrame(s, v3Camera(0, 0.15 + 0.35 * uni(rng)), robots, painted);
+    color::BitLut overlap = f->lut;
+    overlap.setBox(overlap.findClass("orange"), 60, 220, 0, 100, 170, 255);
+    const color::BitLut redFirst(f->lut.classes(), {6, 1, 2, 3, 4, 5, 7});
+    color::BitLut redFirstTables = redFirst;
+    for (int c = 0; c < 3; ++c) redFirstTables.table(c) = overlap.table(c);
+    redFirstTables.tablesChanged();
+    int variant = 0;
+    for (const color::BitLut* lut : {&f->lut, &overlap, &redFirstTables}) {
+      const IndexRowsLut rows(*lut);
+      ContextView cv(*f);
+      cv.ctx.lut = lut;
+      cv.ctx.ids = ClassIds::fromLut(*lut);
+      RobotDetector fast, plain;
+      Percepts pf, pp;
+      fast.detect(cv.ctx, pf);
+      cv.ctx.lut = &rows;
+      plain.detect(cv.ctx, pp);
+      expectSameCandidates(fast.candidates(), plain.candidates(),
+                           "frame " + std::to_string(i) + ", LUT " + std::to_string(variant++));
+      candidates += static_cast<int>(fast.candidates().size());
+    }
+  }
+  std::printf("%d candidates compared\n", candidates);
+  EXPECT_GE(candidates, frames);  // most frames show a robot
 }
 
 TEST(Robots, EmptyAndBadInput) {

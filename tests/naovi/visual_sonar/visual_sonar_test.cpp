@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "naomo/kinematics/camera_matrix.h"
@@ -269,6 +270,64 @@ TEST(VisualSonar, CachedRaysEqualTheReference) {
   EXPECT_EQ(sonar.rayRebuilds(), 5);  // camera changes
   EXPECT_EQ(sonar.rayCaches(), 4);    // pixels kept
   EXPECT_GT(obstacles, 8);            // the comparison covered rays with obstacles
+}
+
+// The direct walk (a new camera model every frame: a walking robot) against scanReference on many
+// random camera poses (heights, yaws all round, pitches from the sky to the feet, rolls; some with lens
+// distortion, where the walk calls the camera model), on two rendered images (any image serves: the
+// walks classify the pixels the pose puts on their rays). Every fourth pose also scans twice more
+// (kept pixels, then walking them).
+TEST(VisualSonar, DirectWalkEqualsTheReferenceOnManyPoses) {
+#if defined(__i386__) || defined(__SANITIZE_ADDRESS__)
+  const int poses = 40;  // qemu emulates the x87 in software
+#else
+  const int poses = 250;
+#endif
+  const color::BitLut lut = renderLut();
+  const VisualSonar sonar(VisualSonarConfig{}, lut);
+  render::Scene lines;
+  lines.observer = Eigen::Vector3d(-0.7, 0.3, 0.4);
+  const Frame images[] = {render(fieldWithRobots(), oneLegCamera(0.0, 0.3, false)),
+                          render(lines, oneLegCamera(0.2, 0.35, false))};
+  std::uint32_t state = 12345;
+  auto uni = [&state] {  // a small LCG: the same poses on every platform
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / 16777216.0;
+  };
+  VisualSonarScan fast, ref;
+  int obstacles = 0, seen = 0;
+  for (int i = 0; i < poses; ++i) {
+    geometry::Intrinsics in = geometry::Intrinsics::naoV3(320, 240);
+    if (i % 7 == 3) in.distortion.k1 = -0.05 + 0.1 * uni();
+    const double height = 0.3 + 0.3 * uni(), yaw = (uni() - 0.5) * 2 * kPi, pitch = -0.3 + 1.2 * uni(),
+                 roll = (uni() - 0.5) * 0.4;
+    const geometry::CameraModel cam(in,
+                                    geometry::cameraPose(Eigen::Vector3d(0.05 * uni(), 0, height), yaw, pitch, roll));
+    const ImageView view = images[i % 2].image.view();
+    for (int repeat = 0; repeat < (i % 4 == 0 ? 3 : 1); ++repeat) {
+      sonar.scan(view, lut, cam, fast);
+      sonar.scanReference(view, lut, cam, ref);
+      ASSERT_EQ(fast.rays.size(), ref.rays.size());
+      for (std::size_t k = 0; k < ref.rays.size(); ++k) {
+        const SonarRay &x = fast.rays[k], &y = ref.rays[k];
+        SCOPED_TRACE("pose " + std::to_string(i) + ", scan " + std::to_string(repeat) + ", ray " + std::to_string(k));
+        ASSERT_EQ(x.bearing_rad, y.bearing_rad);
+        ASSERT_EQ(x.seen, y.seen);
+        ASSERT_EQ(x.seenFrom, y.seenFrom);
+        ASSERT_EQ(x.freeTo, y.freeTo);
+        ASSERT_EQ(x.obstacle, y.obstacle);
+        ASSERT_EQ(x.obstacleDistance, y.obstacleDistance);
+        ASSERT_EQ(x.obstacleGround, y.obstacleGround);
+        ASSERT_EQ(x.obstaclePixel, y.obstaclePixel);
+        obstacles += y.obstacle;
+        seen += y.seen;
+      }
+    }
+  }
+  std::printf("%d rays seen, %d with an obstacle\n", seen, obstacles);
+  EXPECT_EQ(sonar.rayRebuilds(), poses);
+  EXPECT_GT(seen, 10 * poses);      // most poses see ground
+  EXPECT_GT(obstacles, poses / 2);  // and obstacles
 }
 
 TEST(VisualSonar, BadInput) {
