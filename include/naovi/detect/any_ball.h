@@ -11,9 +11,13 @@
 //      spread and their median luma and robust spread (1.4826 MAD): field colour is chroma within
 //      max(greenChromaRadius, greenSigmas chroma spreads) of the mean and luma within greenSigmas luma
 //      spreads of the median; a refined mean V of 127 or more is "no field colour";
-//   2. the field: below a per-column field boundary (the first `minGreenRun` green pixels from the
-//      top, then the upper envelope over `boundarySmooth` columns so that objects standing on the
-//      field do not push it down);
+//   2. the field: below a field boundary. With `hullBoundary` (default): per column the row that best
+//      splits it into other colours above and field colour below (the most field minus other pixels
+//      below it), then the lower convex hull of those rows over the columns (the field is a convex
+//      polygon on the ground, so its image's upper edge is a convex function of u, v down; robots,
+//      the ball and legs on the field only push the observed rows down, a field-coloured band on a
+//      wall cannot outweigh the field under it). Without: the first `minGreenRun` green pixels from
+//      the top, then the upper envelope over `boundarySmooth` columns;
 //   3. "not field colour on the field", opened with a small disc (radius `openRadius`, OpenCV imgproc
 //      morphology) to drop single-pixel noise; enclosed field-coloured holes of at most a quarter of
 //      the largest ball's area are filled (the modern ball's black patches and its shaded side);
@@ -69,6 +73,7 @@ struct AnyBallConfig {
   double greenSigmas = 3;            // field colour: within this many RMS chroma spreads of its mean
   int minGreenRun = 4;               // pixels (working grid)
   int boundarySmooth = 9;            // columns of the upper envelope (odd)
+  bool hullBoundary = true;          // boundary: hull of the per-column best splits (step 2), else envelope
   int openRadius = 1;                // pixels (working grid): noise opening
   double minRadius = 2;              // pixels (working grid): smallest ball disc
   double scaleOpen = 0.6;            // per-candidate opening radius over the candidate's radius

@@ -19,6 +19,55 @@ struct Peak {
   float r;
   int x, y;
 };
+
+// The field boundary as the field's outline: per column, the row that best splits the column into
+// "not field above, field below" (the row maximising the field pixels minus the other pixels below
+// it: a run of field colour on a wall or a green shirt above the field does not win against the
+// field under it, nor a robot standing on the field against the field around it); then the lower
+// convex hull of these rows over the columns (v down). The field is a convex polygon on the ground,
+// and its image (a pinhole projection of the part in front of the camera) is convex too, so its
+// upper edge is a convex function of u; whatever stands on the field (robots, the ball, people's
+// legs) only ever pushes the observed row down, and the hull spans it. Columns with no field below
+// (the split is the image bottom) give no point; outside the first and last point the rows are
+// the columns' own.
+// score, best and hull are scratch.
+void fieldBoundaryHull(const cv::Mat& green, std::vector<int>& split, std::vector<int>& out, std::vector<int>& score,
+                       std::vector<int>& best, std::vector<int>& hull) {
+  const int W = green.cols, H = green.rows;
+  split.assign(static_cast<std::size_t>(W), H);
+  score.assign(static_cast<std::size_t>(W), 0);
+  best.assign(static_cast<std::size_t>(W), 0);
+  for (int r = H - 1; r >= 0; --r) {
+    const std::uint8_t* pg = green.ptr<std::uint8_t>(r);
+    for (int c = 0; c < W; ++c) {
+      score[c] += pg[c] ? 1 : -1;
+      if (score[c] > best[c]) {
+        best[c] = score[c];
+        split[c] = r;
+      }
+    }
+  }
+  // Lower hull (monotone chain) of the points (c, split[c]) with split[c] < H.
+  hull.clear();
+  for (int c = 0; c < W; ++c) {
+    if (split[c] >= H) continue;
+    while (hull.size() >= 2) {
+      const int a = hull[hull.size() - 2], b = hull.back();
+      // Keep b when it lies on or above the chord from a to c in the image (a smaller row).
+      const long cross =
+          static_cast<long>(b - a) * (split[c] - split[a]) - static_cast<long>(split[b] - split[a]) * (c - a);
+      if (cross >= 0) break;
+      hull.pop_back();
+    }
+    hull.push_back(c);
+  }
+  out.assign(split.begin(), split.end());
+  for (std::size_t k = 1; k < hull.size(); ++k) {
+    const int a = hull[k - 1], b = hull[k];
+    for (int c = a; c <= b; ++c)
+      out[c] = static_cast<int>(std::floor(split[a] + static_cast<double>(split[b] - split[a]) * (c - a) / (b - a)));
+  }
+}
 }  // namespace
 
 struct AnyBallDetector::Work {
@@ -28,7 +77,7 @@ struct AnyBallDetector::Work {
   cv::Mat dist, dmax;  // distance transform and its 3 x 3 maximum
   cv::Mat roi, tmp, labels, stats, centroids;
   cv::Mat openKernel;
-  std::vector<int> boundary, envelope;
+  std::vector<int> boundary, envelope, splitScore, splitBest, hull;
   std::vector<Peak> peaks;
   std::vector<std::vector<cv::Point>> contours;
   std::vector<int> hist;
@@ -187,7 +236,7 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       }
     }
   }
-  // 2. Field boundary per column, then the upper envelope.
+  // 2. Field boundary per column, then the upper envelope (or the lower convex hull, below).
   w.boundary.assign(static_cast<std::size_t>(W), H);
   long greenCount = 0;
   for (int c = 0; c < W; ++c) {
@@ -205,15 +254,19 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     status_ = "no field (less than 5 % field colour)";
     return false;
   }
-  const int half = std::max(0, cfg_.boundarySmooth / 2);
-  w.envelope.assign(static_cast<std::size_t>(W), H);
-  for (int c = 0; c < W; ++c) {
-    int m = H;
-    for (int d = -half; d <= half; ++d) {
-      const int k = c + d;
-      if (k >= 0 && k < W) m = std::min(m, w.boundary[k]);
+  if (cfg_.hullBoundary) {
+    fieldBoundaryHull(w.green, w.boundary, w.envelope, w.splitScore, w.splitBest, w.hull);
+  } else {
+    const int half = std::max(0, cfg_.boundarySmooth / 2);
+    w.envelope.assign(static_cast<std::size_t>(W), H);
+    for (int c = 0; c < W; ++c) {
+      int m = H;
+      for (int d = -half; d <= half; ++d) {
+        const int k = c + d;
+        if (k >= 0 && k < W) m = std::min(m, w.boundary[k]);
+      }
+      w.envelope[c] = m;
     }
-    w.envelope[c] = m;
   }
   // 3. Not field colour on the field, without single-pixel noise.
   w.cand.create(H, W, CV_8U);

@@ -71,7 +71,9 @@ TEST(AnyBall, ModernBlackAndWhiteBall) {
   EXPECT_EQ(s[2].tp + s[2].fn, 42);
   // The target is recall 0.7 and precision 0.8; this version reaches the precision but NOT the
   // recall (measured on all 36: recall 0.548, precision 0.852, 23 of 42 found, 4 false; development
-  // half 0.667 / 1.000, held-out half 0.429 / 0.692; docs/detection.md). The bounds below guard
+  // half 0.667 / 1.000, held-out half 0.429 / 0.692; docs/detection.md). The convex-hull field
+  // boundary did not change these percepts; it removed accepted non-balls from balls() (all 36: 17
+  // false ones before, 9 after). The bounds below guard
   // against regressions (recall at least that of the version before; the versions before measured recall 0.31,
   // precision 0.72, then 0.524 / 0.815 on all 36). One label file (eliza_kickoff_not_facing_natural_light_242_upper)
   // has three robots as class 0 and its ball as class 1: those three "balls" cannot be found.
@@ -80,8 +82,8 @@ TEST(AnyBall, ModernBlackAndWhiteBall) {
   EXPECT_GE(s[1].recall(), 0.35) << "held-out half";
 }
 
-// The target: NOT MET (measured recall 0.548, precision 0.852 on all 36), so disabled; run
-// with --gtest_also_run_disabled_tests.
+// The target: NOT MET (measured recall 0.548, precision 0.852 on all 36; development half
+// 0.667 / 1.000, held-out half 0.429 / 0.692), so disabled; run with --gtest_also_run_disabled_tests.
 TEST(AnyBall, DISABLED_ModernRecallAtLeast70PercentPrecisionAtLeast80Percent) {
   const auto s = modernScores();
   EXPECT_GE(s[2].recall(), 0.7);
@@ -176,6 +178,69 @@ TEST(AnyBall, BlackAndWhiteBallTouchingAWhiteBlock) {
   const Image without = syntheticFrame(false);
   Percepts q;
   EXPECT_FALSE(det.detect(without.view(), nullptr, q)) << "at " << q.ball->u << ", " << q.ball->v;
+}
+
+// The field boundary (hullBoundary): a band of the field's colour above the field (a green banner on
+// a grey wall) and a robot standing on the field must not move it. On a 640 x 480 frame: grey wall
+// above row 240 with a field-coloured banner over rows 80-99, white discs on the wall at rows 150-170
+// (above the field: never candidates), a white robot-like block standing on the field from row 200
+// to 330, and a black-and-white ball on the field at (200, 360). With the hull boundary, no candidate
+// lies above the field's edge, and the ball is found; the first-field-run boundary (hullBoundary =
+// false) starts the field at the banner and examines the discs on the wall.
+Image bannerFrame() {
+  Image img(640, 480);
+  std::uint32_t seed = 777;
+  for (int v = 0; v < 480; ++v) {
+    std::uint8_t* row = img.row(v);
+    for (int u = 0; u < 640; u += 2) {
+      double y[2];
+      int cb = 110, cr = 110;  // the carpet's chroma
+      for (int k = 0; k < 2; ++k) {
+        seed = seed * 1664525u + 1013904223u;
+        const double x = u + k;
+        const int noise = static_cast<int>((seed >> 24) % 9) - 4;
+        const bool field = v >= 240, banner = v >= 80 && v < 100;
+        const bool block = x >= 420 && x < 480 && v >= 200 && v < 330;
+        y[k] = field || banner ? 100 + noise : 150 + noise;
+        if (!field && !banner) cb = cr = 128;
+        for (int d = 0; d < 4; ++d)
+          if (std::hypot(x - (100 + 140 * d), v - 160.0) < 12) y[k] = 220;
+        const double rb = std::hypot(x - 200, v - 360.0);
+        if (rb < 24)
+          y[k] = rb < 7 || std::hypot(x - 212, v - 352.0) < 5 || std::hypot(x - 188, v - 370.0) < 5 ? 35 : 205;
+        if (block) y[k] = 210;
+        if (block || rb < 24) cb = cr = 128;
+      }
+      row[2 * u] = static_cast<std::uint8_t>(y[0]);
+      row[2 * u + 1] = static_cast<std::uint8_t>(cb);
+      row[2 * u + 2] = static_cast<std::uint8_t>(y[1]);
+      row[2 * u + 3] = static_cast<std::uint8_t>(cr);
+    }
+  }
+  return img;
+}
+
+TEST(AnyBall, FieldBoundaryIgnoresABannerAboveTheFieldAndARobotOnIt) {
+  const Image img = bannerFrame();
+  AnyBallConfig cfg;
+  cfg.darkPatches = true;
+  {
+    AnyBallDetector det(cfg);
+    Percepts p;
+    ASSERT_TRUE(det.detect(img.view(), nullptr, p)) << (det.status() ? det.status() : "");
+    EXPECT_NEAR(p.ball->u, 200, 0.2 * 24);
+    EXPECT_NEAR(p.ball->v, 360, 0.2 * 24);
+    double top = 480;
+    for (const auto& c : det.candidates()) top = std::min(top, c.v - c.radius);
+    EXPECT_GE(top, 240 - 2) << "a candidate above the field's edge";
+  }
+  cfg.hullBoundary = false;
+  AnyBallDetector old(cfg);
+  Percepts q;
+  old.detect(img.view(), nullptr, q);
+  bool onWall = false;
+  for (const auto& c : old.candidates()) onWall = onWall || (c.v > 140 && c.v < 180);
+  EXPECT_TRUE(onWall) << "the first-field-run boundary was expected to start at the banner";
 }
 
 TEST(AnyBall, NoFieldNoBall) {
