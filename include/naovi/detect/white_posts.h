@@ -1,5 +1,7 @@
-// White goal posts of the modern SPL fields (GoalConfig::white): vertical white bars that stand on the
-// green field, found on the image itself, without a colour table or a camera pose.
+// White goal posts of the modern SPL fields (GoalConfig::white): vertical bars that stand on the
+// green field, found by their EDGES on the image itself, without a colour table, a camera pose or any
+// global "white" luma threshold (a post's faces are lit differently in every hall; the same post is
+// brighter than the carpet, darker than a window and as bright as a white wall).
 //
 // One frame (u right, v down, in the view's luma grid):
 //  1. Field colour, calibrated on the frame: the peak of a 64 x 64 histogram of (U, V) over the lower
@@ -7,28 +9,32 @@
 //     `minFieldShare` of the samples; refined over the pixels within `fieldChromaRadius` of the peak
 //     to their mean chroma, its RMS spread, their median luma and its robust spread (1.4826 MAD); a
 //     mean V less than `minFieldRedDeficit` below grey's 128 is "no field colour" (green is less red
-//     than grey, whatever the light's cast).
-//     Green: chroma within max(fieldChromaRadius, fieldSigmas spreads) of the mean, luma within
-//     max(`minLumaBand`, `lumaSigmas` luma spreads) of the median.
-//     White: not green, luma at least the field's median plus max(`minWhiteContrast`, `whiteSigmas`
-//     luma spreads), and at most `minWhiteChroma` farther from grey (128, 128) than the field's mean
-//     chroma (white takes the light's colour cast; coloured jerseys and walls are more saturated). Why
-//     so loose: a post's vertical faces get less of the ceiling's light than the carpet, and they reflect
-//     the green carpet, so a shaded post is only some 30-50 code values brighter than the field.
-//  2. Field boundary per column: scanning up from the bottom, the highest run of `minGreenRun` green
-//     rows reached across gaps of other colours of at most `boundaryGap` times the image height (16
-//     rows at 480: lines, balls, robots' feet are crossed, walls are not; the image height when the
-//     column has no green).
-//  3. Per column, the tallest white run (gaps of up to `maxGap` rows bridged) whose lowest pixel has
-//     green right below it (at least 2 of the next 4 rows green, after at most `maxGap` mixed rows):
-//     a white structure standing on the field (runs shorter than 2 `minWidth` rows are ignored). Its
-//     lowest white pixel is that column's base.
-//  4. Adjacent such columns (one missing column bridged) whose bases differ by at most
-//     max(`baseStep`, `baseStepPerHeight` times the shorter column's run) rows form a bar (a ragged or
-//     shaded lower edge moves the base from column to column). Its base row is the columns' median
-//     base, its top their median top; the field boundary beside it is the higher of the boundaries
-//     just left and right of it (the bar hides the boundary behind it). A bar is a post when, in this
-//     order (the first failed test is the candidate's `rejected` reason):
+//     than grey, whatever the light's cast). Field: chroma within max(fieldChromaRadius, fieldSigmas
+//     spreads) of the mean, or of the field's hue (direction from grey within `fieldHueTolerance`) with
+//     at least `minFieldSaturation` of its saturation (shade, sheen and vignetting change the carpet's
+//     brightness and saturation much more than its hue); luma from 16 (black) up to the median plus
+//     twice max(`minLumaBand`, `lumaSigmas` luma spreads) (sheen).
+//  2. Field boundary per column: scanning up from the bottom, the highest run of `minGreenRun` field
+//     rows reached across gaps of other colours as tall as a 0.05 m field line can be at that row (at
+//     least `boundaryGap` of the height; lines, balls and robots' feet are crossed, walls and posts are
+//     not: at a post's columns the boundary stops at its base); replaced by the highest start of
+//     boundaryGap rows at least 3/4 field when the rows between the two are 60 % field (a slanted line
+//     or a near ball stops the first scan).
+//  3. Edges: the horizontal luma gradient (3 x 3 Sobel, in 4 x code values), its local maxima along
+//     each row of at least max(4 `minEdgeContrast`, `edgeNoiseSigmas` x the gradient's robust spread
+//     on the field band of h / 8 rows below the boundary: the carpet's own texture where posts stand),
+//     of either polarity (a post is brighter than the carpet, but may be darker than a window).
+//  4. Edge chains: maxima linked from row to row (at most one column sideways, gaps of up to `maxGap`
+//     rows), and cut where a point leaves the chain's straight line by more than `maxEdgeDeviation` px
+//     (a post's edge is a straight line; a robot's leg or a person bends). Chains of at least 2
+//     `minWidth` rows leaning at most `maxSlope` px per row (camera roll) are kept.
+//  5. Bars: two chains a post's width apart that overlap in rows; their width (at the overlap's top and
+//     bottom) must not change by more than max(2 px, `maxWidthChange` of it) (parallel edges; a field
+//     line running away from the camera narrows, a robot's leg changes width). The base: from the
+//     overlap's bottom down the bar's centre to the last row before field colour (the goal line under a
+//     post is crossed: at most 2 w + 2 maxGap + 4 rows). A bar is a post when, in this order (the first
+//     failed test is the candidate's `rejected` reason):
+//      - there is field below its base, within that walk;
 //      - its width w lies between max(`minWidth`, `minWidthPerRow` * (base - boundary)) and `maxWidth`
 //        pixels. Why: a post is 0.10 m wide; the horizon lies above the field boundary (the far field
 //        edge lies below it), so a post whose base is d rows below the boundary is at least about
@@ -38,24 +44,28 @@
 //        (fx = 543 px: 640 px over the V6's 60.9 degree field of view); no post is nearer than about
 //        0.3 m to a standing robot's camera, where it is fx * 0.10 / 0.3 = 181 pixels wide. Both
 //        scale with the image width;
-//      - it is tall: its height h (base to top) at least `minElongation` * w, or, when it leaves the
-//        image at the top, at least `minElongationCut` * w (a post stands 0.8 m, eight widths, tall;
-//        field lines lie on the ground and are seen flat);
-//      - just above the base (rows base-1 .. base - max(3, 2 w + 2)): at most half of the rows are
-//        wider than `maxWidthRatio` w + 2 (else it is part of a white wall or a robot's body), the white
-//        share of the bar's columns there is at least `minDensity` (not speckle: carpet sheen), and at
-//        least `minFieldRows` rows have field colour on both sides of the run (the field the post
-//        stands on; the goal line under a post is a wide row and does not count);
-//      - with a field boundary beside it, its top is above that boundary (it rises from the field;
-//        a line lies on it) unless it leaves the image at the top; without one (the whole column is
-//        field: a camera looking down into the goal), its upper half is at least `minTaper` times as
-//        wide as its lower half (a line running away from the camera narrows with the distance).
-//     Score: half the share of those rows with field on both sides, half the share of 8 rows between
-//     base and top where the run through the centre is 0.5 .. `maxWidthRatio` w + 2 wide (a straight
-//     bar). At most `maxPosts` posts, best score first, none overlapping a better one.
-// The base point is the bar's centre column and its median base row (the lowest white pixel of the
-// bar above green), where a localisation takes the post's foot. Empty results, never exceptions, for a
-// frame without field colour; an invalid view throws std::invalid_argument.
+//      - it is tall: the two edges run together over at least `minElongation` * w rows above the base,
+//        or `minElongationCut` * w when the bar leaves the image at the top (a post stands 0.8 m, eight
+//        widths, tall; the straight part of a robot's leg is about two);
+//      - its base is on the field: not above the boundary beside it (the median boundary of w + 4
+//        columns on either side, the lower side's) by more than max(maxGap, w / 2) rows, or by up to
+//        2 w rows when at least 60 % of the rows from the base down to that boundary are field below
+//        its centre (the boundary beside it stopped at a line or a robot);
+//      - its top is at least `minRise` widths above that boundary (unless it leaves the image): a post
+//        is 0.8 m tall, at least 0.25 m (2.5 widths) above a camera of at most 0.55 m, so its top is
+//        above the horizon, and the boundary is below the horizon; field lines lie on the ground and
+//        never rise above it, robots' legs and bodies hardly reach the horizon;
+//      - around the base (rows base+3 .. base - min(height, 2 w + 2)) field colour lies beside it on at
+//        least one side (a quarter of that side's strip), the interior is brighter than that field by
+//        `minEdgeContrast` / 2 or less than half as saturated (a shaded white face), and at most
+//        `maxInteriorEdges` of the bar's rows have an edge inside it (a post is plain; robots and
+//        people are textured).
+//     Score: the elongation over 8 widths (at most 1; 1 for a bar cut by the image top), plus the share
+//     of rows with both edges found, plus 1 when the base is below the boundary beside it.
+//     At most `maxPosts` posts, best score first, none overlapping a better one.
+// The base point is the bar's centre at its base row, where a localisation takes the post's foot.
+// Empty results, never exceptions, for a frame without field colour; an invalid view throws
+// std::invalid_argument. The buffers are kept between calls (no allocation once they have grown).
 #pragma once
 
 #include <cstdint>
@@ -66,40 +76,40 @@
 namespace naovi::detect {
 
 struct WhitePostConfig {
-  double minFieldShare = 0.10;     // of the histogram's samples at the field-colour peak
-  double minFieldRedDeficit = 4;   // the field's mean V at least this far below grey's 128
-  double fieldChromaRadius = 12;   // U, V code values
-  double fieldSigmas = 3;          // field colour: within this many spreads (chroma and luma)
-  double minLumaBand = 24;         // luma code values: the narrowest field luma band (half width)
-  double lumaSigmas = 2;           // field luma band: this many luma spreads
-  double minWhiteContrast = 20;    // luma code values above the field's median
-  double whiteSigmas = 1;          // or this many field luma spreads, whichever is more
-  double minWhiteChroma = 12;      // white's chroma distance from grey beyond the field's
-  int minGreenRun = 4;             // rows
-  double boundaryGap = 1.0 / 30;   // of the image height: other colours crossed by the boundary scan
-  double minDensity = 0.5;         // white share of the bar just above its base
-  int minFieldRows = 1;            // rows just above the base with field colour on both sides
-  int maxGap = 2;                  // rows (or columns) of other colour bridged inside a bar
-  int baseStep = 3;                // rows between the bases of adjacent columns
-  double baseStepPerHeight = 0.2;  // or this times the shorter column's white run, if more
-  int minWidth = 5;                // pixels (640-wide image): a post 10.8 m away (the 9 x 6 m field's diagonal)
-  double minWidthPerRow = 0.1;     // pixels of width per row of the base below the boundary
-  int maxWidth = 181;              // pixels (640-wide image; scaled with the image width)
-  double minElongation = 2.5;      // height over width, whole post in view
-  double minElongationCut = 1.2;   // the same for a post that leaves the image at the top
-  double maxWidthRatio = 1.8;      // rows above the base wider than this times w are not the bar
-  double minTaper = 0.7;           // upper-half width over lower-half width
-  int maxPosts = 2;                // one goal in view (the other is behind the camera)
+  double minFieldShare = 0.10;      // of the histogram's samples at the field-colour peak
+  double minFieldRedDeficit = 4;    // the field's mean V at least this far below grey's 128
+  double fieldChromaRadius = 12;    // U, V code values
+  double fieldSigmas = 3;           // field colour: within this many spreads (chroma and luma)
+  double minLumaBand = 24;          // luma code values: the narrowest field luma band (half width)
+  double lumaSigmas = 2;            // field luma band: this many luma spreads
+  double fieldHueTolerance = 30;    // degrees: chroma direction from grey within this of the field's
+  double minFieldSaturation = 0.6;  // of the field's mean saturation (distance from grey), at least
+  int minGreenRun = 4;              // rows
+  double boundaryGap = 1.0 / 30;    // of the image height: other colours crossed by the boundary scan
+  double minEdgeContrast = 10;      // luma code values across an edge, at least
+  double edgeNoiseSigmas = 4;       // or this many robust spreads of the field's gradient, if more
+  int maxGap = 2;                   // rows without an edge point bridged in a chain
+  double maxEdgeDeviation = 1.5;    // px: a chain is cut where a point leaves its line by more
+  double maxSlope = 0.35;           // px per row: a post leans at most about 19 degrees in the image
+  double maxWidthChange = 0.25;     // of the width, between the top and the bottom of the pair
+  int minWidth = 5;                 // pixels (640-wide image): a post 10.8 m away (the 9 x 6 m field's diagonal)
+  double minWidthPerRow = 0.1;      // pixels of width per row of the base below the boundary
+  int maxWidth = 181;               // pixels (640-wide image; scaled with the image width)
+  double minElongation = 2.5;       // height over width, whole post in view
+  double minElongationCut = 1.2;    // the same for a post that leaves the image at the top
+  double minRise = 2.5;             // widths: the top at least this far above the boundary beside it
+  double maxInteriorEdges = 0.3;    // share of the bar's rows with an edge inside it
+  int maxPosts = 2;                 // one goal in view (the other is behind the camera)
 };
 
 struct WhitePost {
-  double uBase = 0, vBase = 0;     // base point (centre column, lowest white row above green)
-  int uLeft = 0, uRight = 0;       // columns (inclusive)
-  int vTop = 0;                    // median top row of the bar's columns
-  int width = 0;                   // pixels
+  double uBase = 0, vBase = 0;     // base point (the bar's centre at its lowest row above the field)
+  int uLeft = 0, uRight = 0;       // columns at the base (inclusive)
+  int vTop = 0;                    // highest row of the bar's edges
+  int width = 0;                   // pixels, at the base
   bool topCut = false;             // the bar leaves the image at the top
   double boundary = 0;             // field boundary row next to the bar
-  double score = 0;                // share of the rows just above the base with field on both sides
+  double score = 0;                // see step 5 of the header's description (at most 3)
   const char* rejected = nullptr;  // candidates only: why it is not a post (null: accepted)
 };
 
@@ -107,7 +117,7 @@ struct WhitePost {
 struct WhitePostColours {
   double fieldU = 0, fieldV = 0, fieldY = 0;  // field mean chroma, median luma
   double chromaSigma = 0, lumaSigma = 0;      // their spreads
-  double whiteY = 0, whiteChroma = 0;         // white: luma at least, chroma distance from grey at most
+  double edgeThreshold = 0;                   // Sobel units (4 x code values)
 };
 
 // Throws std::invalid_argument naming the bad field ("WhitePostConfig: maxGap must ...").
@@ -117,29 +127,44 @@ class WhitePostDetector {
  public:
   // Throws std::invalid_argument for a bad configuration (checkWhitePostConfig).
   explicit WhitePostDetector(const WhitePostConfig& cfg = {});
+  // Replaces the configuration, keeping the buffers (throws as the constructor; unchanged on error).
+  void setConfig(const WhitePostConfig& cfg);
   // The posts of one frame, best score first. Throws std::invalid_argument for an invalid view.
   const std::vector<WhitePost>& detect(const ImageView& img);
   const std::vector<WhitePost>& posts() const { return posts_; }
   // Every bar examined in the last frame, with the reason it was rejected (for tools and tests).
   const std::vector<WhitePost>& candidates() const { return candidates_; }
-  // Per pixel of the last frame: 0 other, 1 field colour, 2 white (row-major, width * height).
+  // Per pixel of the last frame (row-major, width * height): bit 0 field colour, bit 1 an edge point.
   const std::vector<std::uint8_t>& classes() const { return cls_; }
   const std::vector<int>& boundary() const { return boundary_; }  // per column
   const char* status() const { return status_; }                  // "no field colour", or null
   const WhitePostConfig& config() const { return cfg_; }
   const WhitePostColours& colours() const { return colours_; }
 
+  // A straight edge chain (for tools and tests): u = a + b v over rows v0..v1, n points.
+  struct Chain {
+    int v0 = 0, v1 = 0, n = 0;
+    double su = 0, sv = 0, suv = 0, svv = 0;
+    double a = 0, b = 0;  // fit, valid once n >= 2
+    double at(double v) const { return a + b * v; }
+  };
+  const std::vector<Chain>& chains() const { return chains_; }  // the kept ones
+
  private:
   WhitePostConfig cfg_;
   int width_ = 0, height_ = 0;
-  std::vector<std::uint8_t> cls_;
-  std::vector<int> boundary_, base_, top_;
-  std::vector<WhitePost> posts_, candidates_;
+  std::vector<std::uint8_t> cls_, chromaField_;
+  std::vector<int> boundary_, hist_, noise_, side_;
+  std::vector<std::int16_t> grad_;
+  std::vector<int> lastChain_, lastRow_, pointChain_;
+  std::vector<Chain> all_, chains_;
+  std::vector<WhitePost> posts_, candidates_, kept_;
   const char* status_ = nullptr;
   WhitePostColours colours_;
   bool classify(const ImageView& img);
-  // The white run along row v through column u (gaps bridged): its width, 0 when none; its ends.
-  int runWidth(int u, int v, int* left = nullptr, int* right = nullptr) const;
+  void findChains(const ImageView& img);
+  bool field(int u, int v) const { return cls_[static_cast<std::size_t>(v) * width_ + u] & 1; }
+  bool edge(int u, int v) const { return cls_[static_cast<std::size_t>(v) * width_ + u] & 2; }
 };
 
 }  // namespace naovi::detect

@@ -225,10 +225,12 @@ void assemble(const FrameContext& ctx, const GoalConfig& cfg, GoalPostPercept::C
 namespace {
 
 // The white posts of the modern fields: WhitePostDetector on the image itself (no colour table, no
-// boundary, no seeds needed); two posts are the goal's left and right post by their order.
+// boundary, no seeds needed); two posts are the goal's left and right post by their order. One
+// detector per thread keeps its buffers from frame to frame (no per-frame allocation once grown).
 void detectWhitePosts(const FrameContext& ctx, const GoalConfig& cfg, GoalResult& out) {
   if (!ctx.image) return;
-  WhitePostDetector det(cfg.whitePosts);
+  thread_local WhitePostDetector det;
+  det.setConfig(cfg.whitePosts);
   const std::vector<WhitePost>& found = det.detect(*ctx.image);
   GoalPercept goal;
   goal.colour = GoalPostPercept::Colour::White;

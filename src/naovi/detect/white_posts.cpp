@@ -1,21 +1,27 @@
-// White goal posts of the modern fields (include/naovi/detect/white_posts.h).
+// White goal posts of the modern fields, found by their edges (include/naovi/detect/white_posts.h).
 #include "naovi/detect/white_posts.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 namespace naovi::detect {
 
 namespace {
-constexpr std::uint8_t kOther = 0, kGreen = 1, kWhite = 2;
+constexpr std::uint8_t kField = 1, kEdge = 2;
+constexpr int kMaxSobel = 1020;  // |3 x 3 Sobel| of 8-bit luma
 
-int medianOf(std::vector<int>& v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
+// The smallest value whose cumulative count reaches q of the total.
+int quantile(const std::vector<int>& hist, double q, double total) {
+  double acc = 0;
+  for (std::size_t i = 0; i < hist.size(); ++i) {
+    acc += hist[i];
+    if (acc >= q * total) return static_cast<int>(i);
+  }
+  return static_cast<int>(hist.size()) - 1;
 }
 }  // namespace
 
@@ -29,21 +35,23 @@ void checkWhitePostConfig(const WhitePostConfig& c) {
   };
   fraction(c.minFieldShare, "minFieldShare");
   fraction(c.boundaryGap, "boundaryGap");
-  fraction(c.minDensity, "minDensity");
-  fraction(c.minTaper, "minTaper");
+  fraction(c.maxInteriorEdges, "maxInteriorEdges");
+  fraction(c.maxWidthChange, "maxWidthChange");
   positive(c.fieldChromaRadius, "fieldChromaRadius");
   positive(c.fieldSigmas, "fieldSigmas");
   positive(c.lumaSigmas, "lumaSigmas");
-  positive(c.maxWidthRatio, "maxWidthRatio");
+  fraction(c.minFieldSaturation, "minFieldSaturation");
+  if (!(c.fieldHueTolerance >= 0 && c.fieldHueTolerance <= 90)) bad("fieldHueTolerance must be in [0, 90] degrees");
+  positive(c.maxEdgeDeviation, "maxEdgeDeviation");
+  positive(c.minEdgeContrast, "minEdgeContrast");
+  if (!(c.maxSlope >= 0 && c.maxSlope <= 1))
+    bad("maxSlope must be in [0, 1] px per row, is " + std::to_string(c.maxSlope));
   if (!(c.minLumaBand >= 0)) bad("minLumaBand must not be negative");
-  if (!(c.minWhiteContrast >= 0)) bad("minWhiteContrast must not be negative");
-  if (!(c.whiteSigmas >= 0)) bad("whiteSigmas must not be negative");
-  if (!(c.minWhiteChroma >= 0)) bad("minWhiteChroma must not be negative");
+  if (!(c.edgeNoiseSigmas >= 0)) bad("edgeNoiseSigmas must not be negative");
   if (!(c.minWidthPerRow >= 0)) bad("minWidthPerRow must not be negative");
   if (!(c.minElongation >= 0) || !(c.minElongationCut >= 0)) bad("minElongation(Cut) must not be negative");
   if (c.minGreenRun < 1) bad("minGreenRun must be at least 1, is " + std::to_string(c.minGreenRun));
   if (c.maxGap < 0 || c.maxGap > 16) bad("maxGap must be in [0, 16], is " + std::to_string(c.maxGap));
-  if (c.baseStep < 0) bad("baseStep must not be negative, is " + std::to_string(c.baseStep));
   if (c.minWidth < 1) bad("minWidth must be at least 1, is " + std::to_string(c.minWidth));
   if (c.maxWidth < c.minWidth) bad("maxWidth must be at least minWidth, is " + std::to_string(c.maxWidth));
   if (c.maxPosts < 1) bad("maxPosts must be at least 1, is " + std::to_string(c.maxPosts));
@@ -51,16 +59,21 @@ void checkWhitePostConfig(const WhitePostConfig& c) {
 
 WhitePostDetector::WhitePostDetector(const WhitePostConfig& cfg) : cfg_(cfg) { checkWhitePostConfig(cfg_); }
 
+void WhitePostDetector::setConfig(const WhitePostConfig& cfg) {
+  checkWhitePostConfig(cfg);
+  cfg_ = cfg;
+}
+
 bool WhitePostDetector::classify(const ImageView& img) {
   const int w = img.width, h = img.height;
   // 1. Field colour: the greenish chroma peak of the lower two thirds.
-  std::vector<int> hist(64 * 64, 0);
+  hist_.assign(64 * 64, 0);
   int samples = 0;
   for (int v = h / 3; v < h; v += 2)
     for (int u = 0; u < w; u += 2) {
       const int y = img.y(u, v);
       if (y < 24 || y > 240) continue;
-      ++hist[(img.cb(u, v) >> 2) * 64 + (img.cr(u, v) >> 2)];
+      ++hist_[(img.cb(u, v) >> 2) * 64 + (img.cr(u, v) >> 2)];
       ++samples;
     }
   int best = -1, bestCount = 0;
@@ -68,7 +81,7 @@ bool WhitePostDetector::classify(const ImageView& img) {
     for (int bv = 1; bv < 32; ++bv) {
       int s = 0;
       for (int du = -1; du <= 1; ++du)
-        for (int dv = -1; dv <= 1; ++dv) s += hist[(bu + du) * 64 + bv + dv];
+        for (int dv = -1; dv <= 1; ++dv) s += hist_[(bu + du) * 64 + bv + dv];
       if (s > bestCount) {
         bestCount = s;
         best = bu * 64 + bv;
@@ -77,279 +90,354 @@ bool WhitePostDetector::classify(const ImageView& img) {
   if (best < 0 || bestCount < cfg_.minFieldShare * samples) return false;
   const double pu = (best / 64) * 4 + 2, pv = (best % 64) * 4 + 2;
   const double r2 = cfg_.fieldChromaRadius * cfg_.fieldChromaRadius;
-  double su = 0, sv = 0, n = 0;
-  std::array<int, 256> lumaHist{};
+  double su = 0, sv = 0, suu = 0, svv = 0, n = 0;
+  hist_.assign(256, 0);  // luma of the field samples
   for (int v = h / 3; v < h; v += 2)
     for (int u = 0; u < w; u += 2) {
-      const double du = img.cb(u, v) - pu, dv = img.cr(u, v) - pv;
-      if (du * du + dv * dv > r2) continue;
-      su += img.cb(u, v);
-      sv += img.cr(u, v);
+      const double cb = img.cb(u, v), cr = img.cr(u, v);
+      if ((cb - pu) * (cb - pu) + (cr - pv) * (cr - pv) > r2) continue;
+      su += cb;
+      sv += cr;
+      suu += cb * cb;
+      svv += cr * cr;
       n += 1;
-      ++lumaHist[img.y(u, v)];
+      ++hist_[img.y(u, v)];
     }
   if (n < 1) return false;
   const double mu = su / n, mv = sv / n;
   if (mv > 128 - cfg_.minFieldRedDeficit) return false;  // grey or reddish: not a field
-  double ss = 0;
-  for (int v = h / 3; v < h; v += 2)
-    for (int u = 0; u < w; u += 2) {
-      const double du = img.cb(u, v) - pu, dv = img.cr(u, v) - pv;
-      if (du * du + dv * dv > r2) continue;
-      const double eu = img.cb(u, v) - mu, ev = img.cr(u, v) - mv;
-      ss += eu * eu + ev * ev;
-    }
-  const double chromaSigma = std::sqrt(ss / n);
-  auto quantile = [&](const std::array<int, 256>& hst, double q) {
-    const double target = q * n;
-    double acc = 0;
-    for (int i = 0; i < 256; ++i) {
-      acc += hst[i];
-      if (acc >= target) return i;
-    }
-    return 255;
-  };
-  const int medY = quantile(lumaHist, 0.5);
-  std::array<int, 256> devHist{};
-  for (int i = 0; i < 256; ++i) devHist[std::abs(i - medY)] += lumaHist[i];
-  const double lumaSigma = 1.4826 * quantile(devHist, 0.5);
+  const double chromaSigma = std::sqrt(std::max(0.0, (suu + svv) / n - mu * mu - mv * mv));
+  const int medY = quantile(hist_, 0.5, n);
+  std::vector<int>& dev = noise_;
+  dev.assign(256, 0);
+  for (int i = 0; i < 256; ++i) dev[std::abs(i - medY)] += hist_[i];
+  const double lumaSigma = 1.4826 * quantile(dev, 0.5, n);
   const double fieldR = std::max(cfg_.fieldChromaRadius, cfg_.fieldSigmas * chromaSigma);
-  const double fieldR2 = fieldR * fieldR;
   const double lumaBand = std::max(cfg_.minLumaBand, cfg_.lumaSigmas * lumaSigma);
-  const double whiteY = medY + std::max(cfg_.minWhiteContrast, cfg_.whiteSigmas * lumaSigma);
-  // White may be at most minWhiteChroma more coloured than the field (white takes the light's cast).
-  const double whiteR = std::hypot(mu - 128, mv - 128) + cfg_.minWhiteChroma;
-  const double white2 = whiteR * whiteR;
-  colours_ = {mu, mv, static_cast<double>(medY), chromaSigma, lumaSigma, whiteY, whiteR};
-  cls_.assign(static_cast<std::size_t>(w) * h, kOther);
+  colours_ = {mu, mv, static_cast<double>(medY), chromaSigma, lumaSigma, 0};
+  // The field's chroma as a table (U, V halved): one lookup per pixel. Field: near the mean chroma,
+  // or of the field's hue (its direction from grey) and at least minFieldSaturation of its
+  // saturation: shade, sheen and the camera's vignetting change the carpet's brightness and
+  // saturation across the image much more than its hue.
+  const double fieldSat = std::hypot(mu - 128, mv - 128), fieldHue = std::atan2(mv - 128, mu - 128);
+  const double cosTol = std::cos(cfg_.fieldHueTolerance * 3.14159265358979 / 180);
+  const double minSat = std::max(4.0, cfg_.minFieldSaturation * fieldSat);
+  chromaField_.assign(128 * 128, 0);
+  for (int a = 0; a < 128; ++a)
+    for (int b = 0; b < 128; ++b) {
+      const double du = 2 * a + 1 - mu, dv = 2 * b + 1 - mv;
+      const double gu = 2 * a + 1 - 128, gv = 2 * b + 1 - 128, sat = std::hypot(gu, gv);
+      const bool near = du * du + dv * dv <= fieldR * fieldR;
+      const bool hue = sat >= minSat && (gu * std::cos(fieldHue) + gv * std::sin(fieldHue)) >= cosTol * sat;
+      chromaField_[a * 128 + b] = near || hue;
+    }
+  // Shade darkens the carpet: no lower luma bound but black; sheen brightens it: twice the band up.
+  const int yLow = 16, yHigh = static_cast<int>(std::ceil(medY + 2 * lumaBand));
+  cls_.assign(static_cast<std::size_t>(w) * h, 0);
   for (int v = 0; v < h; ++v) {
     std::uint8_t* out = cls_.data() + static_cast<std::size_t>(v) * w;
     for (int u = 0; u < w; ++u) {
-      const int y = img.y(u, v), cb = img.cb(u, v), cr = img.cr(u, v);
-      const double du = cb - mu, dv = cr - mv;
-      if (du * du + dv * dv <= fieldR2 && std::abs(y - medY) <= lumaBand) {
-        out[u] = kGreen;
-      } else if (y >= whiteY) {
-        const double gu = cb - 128, gv = cr - 128;
-        if (gu * gu + gv * gv <= white2) out[u] = kWhite;
-      }
+      const int y = img.y(u, v);
+      if (y >= yLow && y <= yHigh && chromaField_[(img.cb(u, v) >> 1) * 128 + (img.cr(u, v) >> 1)]) out[u] = kField;
     }
   }
   return true;
 }
 
-int WhitePostDetector::runWidth(int u, int v, int* left, int* right) const {
-  const std::uint8_t* row = cls_.data() + static_cast<std::size_t>(v) * width_;
-  if (row[u] != kWhite) {
-    // The centre may miss a narrow bar by a pixel.
-    if (u > 0 && row[u - 1] == kWhite)
-      --u;
-    else if (u + 1 < width_ && row[u + 1] == kWhite)
-      ++u;
-    else
-      return 0;
-  }
-  int l = u, r = u;
-  for (int x = u - 1, gap = 0; x >= 0; --x) {
-    if (row[x] == kWhite) {
-      l = x;
-      gap = 0;
-    } else if (++gap > cfg_.maxGap) {
-      break;
+void WhitePostDetector::findChains(const ImageView& img) {
+  const int w = width_, h = height_;
+  const int off = img.format == PixelFormat::YUYV ? 0 : 1;
+  // 3. Horizontal Sobel gradient.
+  grad_.assign(static_cast<std::size_t>(w) * h, 0);
+  for (int v = 1; v + 1 < h; ++v) {
+    const std::uint8_t* r0 = img.row(v - 1) + off;
+    const std::uint8_t* r1 = img.row(v) + off;
+    const std::uint8_t* r2 = img.row(v + 1) + off;
+    std::int16_t* g = grad_.data() + static_cast<std::size_t>(v) * w;
+    for (int u = 1; u + 1 < w; ++u) {
+      const int right = r0[2 * u + 2] + 2 * r1[2 * u + 2] + r2[2 * u + 2];
+      const int left = r0[2 * u - 2] + 2 * r1[2 * u - 2] + r2[2 * u - 2];
+      g[u] = static_cast<std::int16_t>(right - left);
     }
   }
-  for (int x = u + 1, gap = 0; x < width_; ++x) {
-    if (row[x] == kWhite) {
-      r = x;
-      gap = 0;
-    } else if (++gap > cfg_.maxGap) {
-      break;
+  // The field's own texture where the posts stand: the robust spread of the gradient on the field
+  // pixels of the band of h / 8 rows below the boundary (the carpet's texture grows towards the camera).
+  noise_.assign(kMaxSobel + 1, 0);
+  double count = 0;
+  const int band = std::max(4, h / 8);
+  for (int u = 1; u + 1 < w; u += 2)
+    for (int v = std::max(1, boundary_[u]); v + 1 < h && v < boundary_[u] + band; v += 2)
+      if (field(u, v)) {
+        ++noise_[std::abs(grad_[static_cast<std::size_t>(v) * w + u])];
+        count += 1;
+      }
+  const double sigma = count > 0 ? 1.4826 * quantile(noise_, 0.5, count) : 0;
+  const int thr = static_cast<int>(std::ceil(std::max(4 * cfg_.minEdgeContrast, cfg_.edgeNoiseSigmas * sigma)));
+  colours_.edgeThreshold = thr;
+  // Edge points: local maxima of |gradient| along the row.
+  for (int v = 1; v + 1 < h; ++v) {
+    const std::int16_t* g = grad_.data() + static_cast<std::size_t>(v) * w;
+    std::uint8_t* c = cls_.data() + static_cast<std::size_t>(v) * w;
+    for (int u = 2; u + 2 < w; ++u) {
+      const int m = std::abs(g[u]);
+      if (m >= thr && m >= std::abs(g[u - 1]) && m > std::abs(g[u + 1])) c[u] |= kEdge;
     }
   }
-  if (left) *left = l;
-  if (right) *right = r;
-  return r - l + 1;
+  // 4. Chains: link edge points from row to row.
+  all_.clear();
+  lastChain_.assign(w, -1);
+  lastRow_.assign(w, -1000);
+  for (int v = 1; v + 1 < h; ++v) {
+    const std::uint8_t* c = cls_.data() + static_cast<std::size_t>(v) * w;
+    for (int u = 2; u + 2 < w; ++u) {
+      if (!(c[u] & kEdge)) continue;
+      int best = -1, bestCol = -1, bestRow = -1000;
+      for (int du : {0, -1, 1}) {
+        const int x = u + du, id = lastChain_[x];
+        if (id < 0 || lastRow_[x] < v - 1 - cfg_.maxGap || lastRow_[x] >= v) continue;
+        const Chain& ch = all_[id];
+        if (ch.v1 >= v) continue;
+        if (ch.n >= 4 && std::abs(u - ch.at(v)) > cfg_.maxEdgeDeviation) continue;
+        if (lastRow_[x] > bestRow) {
+          best = id;
+          bestCol = x;
+          bestRow = lastRow_[x];
+        }
+      }
+      if (best < 0) {
+        best = static_cast<int>(all_.size());
+        all_.push_back(Chain{});
+        all_.back().v0 = v;
+      } else if (lastChain_[bestCol] == best) {
+        lastChain_[bestCol] = -1;
+      }
+      Chain& ch = all_[best];
+      ch.v1 = v;
+      ++ch.n;
+      ch.su += u;
+      ch.sv += v;
+      ch.suv += static_cast<double>(u) * v;
+      ch.svv += static_cast<double>(v) * v;
+      const double den = ch.n * ch.svv - ch.sv * ch.sv;
+      ch.b = den > 0 ? (ch.n * ch.suv - ch.su * ch.sv) / den : 0;
+      ch.a = (ch.su - ch.b * ch.sv) / ch.n;
+      lastChain_[u] = best;
+      lastRow_[u] = v;
+    }
+  }
+  chains_.clear();
+  const int minLen = 2 * cfg_.minWidth;
+  for (const Chain& ch : all_) {
+    const int len = ch.v1 - ch.v0 + 1;
+    if (len >= minLen && 2 * ch.n >= len && std::abs(ch.b) <= cfg_.maxSlope) chains_.push_back(ch);
+  }
 }
 
 const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
   if (!img.valid()) throw std::invalid_argument("WhitePostDetector: the image view is not valid");
   posts_.clear();
   candidates_.clear();
+  chains_.clear();
   status_ = nullptr;
   width_ = img.width;
   height_ = img.height;
   const int w = width_, h = height_;
   if (!classify(img)) {
     status_ = "no field colour";
-    cls_.assign(static_cast<std::size_t>(w) * h, kOther);
+    cls_.assign(static_cast<std::size_t>(w) * h, 0);
     boundary_.assign(w, h);
     return posts_;
   }
-  auto at = [&](int u, int v) { return cls_[static_cast<std::size_t>(v) * w + u]; };
-  // 2. Boundary per column: from the bottom up, the highest field pixel reached across gaps of other
-  // colours of at most boundaryGap rows (lines, balls and robot feet are crossed; walls are not).
+  // 2. Boundary per column: scanning up from the bottom, the highest run of minGreenRun field rows
+  // reached across gaps of other colours. A gap may be as tall as a field line seen from the camera
+  // (lines, balls, robots' feet are crossed; walls and posts are not): a 0.05 m line at depth D is
+  // 0.05 fx H / D^2 rows tall for a camera H = 0.5 m high, and D = fx H / (v - horizon); the horizon
+  // is not known here, so it is taken a quarter of the image above the top (a camera looking down):
+  // 0.05 (v + h / 4)^2 / (fx H) rows, at least boundaryGap of the height.
   boundary_.assign(w, h);
   const int gapRows = std::max(cfg_.minGreenRun, static_cast<int>(std::lround(cfg_.boundaryGap * h)));
+  const double fxH = 543.0 * (w / 640.0) * 0.5;
   for (int u = 0; u < w; ++u) {
-    int run = 0, gap = 0, top = h;
+    int run = 0, gap = 0, top = h, allowed = gapRows;
     for (int v = h - 1; v >= 0; --v) {
-      if (at(u, v) == kGreen) {
+      if (field(u, v)) {
         if (++run >= cfg_.minGreenRun) top = v;
         gap = 0;
       } else {
+        if (gap == 0) {
+          const double d = v + 0.25 * h;
+          allowed = std::max(gapRows, static_cast<int>(0.05 * d * d / fxH));
+        }
         run = 0;
-        if (++gap > gapRows && top < h) break;
+        if (++gap > allowed && top < h) break;
       }
+    }
+    // A slanted line or a ball near the camera can stop that scan early: the highest start of
+    // gapRows rows at least three quarters field is taken instead when the rows between the two are
+    // mostly (60 %) field.
+    int inWindow = 0, high = h;
+    for (int v = h - 1; v >= std::max(0, h - gapRows); --v) inWindow += field(u, v);
+    for (int v = h - gapRows; v >= 0; --v) {
+      if (4 * inWindow >= 3 * gapRows && field(u, v)) high = v;
+      if (v > 0) inWindow += field(u, v - 1) - field(u, v - 1 + gapRows);
+    }
+    if (high < top && top < h) {
+      int f = 0;
+      for (int v = high; v < top; ++v) f += field(u, v);
+      if (10 * f >= 6 * (top - high)) top = high;
     }
     boundary_[u] = top;
   }
-  // 3. Per column: the tallest white run standing on green.
-  base_.assign(w, -1);
-  top_.assign(w, -1);
-  for (int u = 0; u < w; ++u) {
-    int bestH = 0;
-    for (int v = h - 2; v >= 0; --v) {
-      if (at(u, v) != kWhite || at(u, v + 1) == kWhite) continue;
-      // Green right below (after at most maxGap mixed rows): at least 2 of the next 4 rows.
-      int k = v + 1, mixed = 0;
-      while (k < h && at(u, k) == kOther && mixed < cfg_.maxGap) {
-        ++k;
-        ++mixed;
+  findChains(img);
+  // 5. Bars: pairs of chains a post's width apart.
+  const double scale = w / 640.0;
+  const double minW = std::max(1.0, cfg_.minWidth * scale);
+  const double maxW = std::max(minW, cfg_.maxWidth * scale);
+  auto at = [&](int u, int v) { return img.y(u, v); };
+  // A base above the boundary beside it stands on the field only if the field reaches down from it
+  // (the boundary beside it stopped at a line or a robot): at least 60 % field below its centre.
+  auto fieldDown = [&](double uc, double wd, int v0, int v1) {
+    const int q = std::max(1, static_cast<int>(0.25 * wd)), x0 = std::max(0, static_cast<int>(uc) - q),
+              x1 = std::min(w - 1, static_cast<int>(uc) + q);
+    int f = 0, n = 0;
+    for (int v = v0; v < std::min(v1, h); ++v)
+      for (int x = x0; x <= x1; ++x) {
+        f += field(x, v);
+        ++n;
       }
-      int green = 0;
-      for (int j = k; j < std::min(h, k + 4); ++j) green += at(u, j) == kGreen;
-      if (green < 2) continue;
-      int t = v;
-      for (int j = v - 1, gap = 0; j >= 0; --j) {
-        if (at(u, j) == kWhite) {
-          t = j;
-          gap = 0;
-        } else if (++gap > cfg_.maxGap) {
+    return 10 * f >= 6 * n;
+  };
+  for (const Chain& A : chains_)
+    for (const Chain& B : chains_) {
+      const int vt = std::max(A.v0, B.v0), vb = std::min(A.v1, B.v1);
+      if (vb - vt + 1 < 2 * cfg_.minWidth) continue;
+      const double wB = B.at(vb) - A.at(vb), wT = B.at(vt) - A.at(vt);
+      if (wB < minW || wT < minW || wB > maxW || wT > maxW) continue;
+      if (std::abs(wT - wB) > std::max(2.0, cfg_.maxWidthChange * std::max(wT, wB))) continue;
+      WhitePost c;
+      // The base: down the centre from the overlap's bottom to the last row before field colour.
+      const int maxWalk = 2 * static_cast<int>(wB) + 2 * cfg_.maxGap + 4;
+      int base = -1;
+      for (int r = vb + 1; r + 1 < h && r <= vb + maxWalk; ++r) {
+        const int uc = static_cast<int>(std::lround(0.5 * (A.at(r) + B.at(r))));
+        const int q = std::max(1, static_cast<int>(0.25 * wB));
+        int f0 = 0, f1 = 0;
+        for (int x = std::max(0, uc - q); x <= std::min(w - 1, uc + q); ++x) {
+          f0 += field(x, r);
+          f1 += field(x, r + 1);
+        }
+        if (2 * f0 > 2 * q + 1 && 2 * f1 > 2 * q + 1) {
+          base = r - 1;
           break;
         }
       }
-      if (v - t + 1 > bestH) {
-        bestH = v - t + 1;
-        base_[u] = v;
-        top_[u] = t;
+      const int vBase = base >= 0 ? base : vb;
+      const double uL = A.at(vBase), uR = B.at(vBase);
+      c.uLeft = static_cast<int>(std::lround(uL));
+      c.uRight = static_cast<int>(std::lround(uR));
+      c.width = c.uRight - c.uLeft + 1;
+      c.uBase = 0.5 * (uL + uR);
+      c.vBase = vBase;
+      c.vTop = std::min(A.v0, B.v0);
+      c.topCut = c.vTop <= cfg_.maxGap + 1;
+      // The boundary beside the bar (the bar itself hides it): the lower of the two sides' medians.
+      int sides[2] = {h, h};
+      const int span = c.width + 4;
+      for (int s = 0; s < 2; ++s) {
+        side_.clear();
+        const int x0 = s == 0 ? c.uLeft - span : c.uRight + 1, x1 = s == 0 ? c.uLeft - 1 : c.uRight + span;
+        for (int x = std::max(0, x0); x <= std::min(w - 1, x1); ++x) side_.push_back(boundary_[x]);
+        if (side_.empty()) continue;
+        std::nth_element(side_.begin(), side_.begin() + static_cast<std::ptrdiff_t>(side_.size() / 2), side_.end());
+        sides[s] = side_[side_.size() / 2];
       }
-      v = t;  // continue above this run
-    }
-  }
-  // 4. Bars of adjacent columns.
-  const double scale = w / 640.0;
-  const int maxW = std::max(cfg_.minWidth, static_cast<int>(std::lround(cfg_.maxWidth * scale)));
-  std::vector<int> bases, tops;
-  int u = 0;
-  while (u < w) {
-    if (base_[u] < 0 || base_[u] - top_[u] + 1 < 2 * cfg_.minWidth) {
-      ++u;
-      continue;
-    }
-    int u1 = u, last = u;
-    for (int x = u + 1; x < w && x <= last + 2; ++x) {
-      if (base_[x] < 0 || base_[x] - top_[x] + 1 < 2 * cfg_.minWidth) continue;
-      // A ragged or shaded lower edge moves the base from column to column: the tolerance grows with
-      // the runs' height (a post's base is a short arc, its runs are tall).
-      const int shorter = std::min(base_[x] - top_[x], base_[last] - top_[last]) + 1;
-      const double tol = std::max<double>(cfg_.baseStep, cfg_.baseStepPerHeight * shorter);
-      if (std::abs(base_[x] - base_[last]) > tol) break;
-      last = x;
-      u1 = x;
-    }
-    WhitePost c;
-    c.uLeft = u;
-    c.uRight = u1;
-    c.width = u1 - u + 1;
-    bases.clear();
-    tops.clear();
-    for (int x = u; x <= u1; ++x)
-      if (base_[x] >= 0) {
-        bases.push_back(base_[x]);
-        tops.push_back(top_[x]);
-      }
-    const int vb = medianOf(bases);
-    c.vTop = medianOf(tops);
-    c.topCut = c.vTop <= cfg_.maxGap;
-    c.uBase = 0.5 * (u + u1);
-    c.vBase = vb;
-    // The boundary beside the bar (the bar itself may hide it): the lower of the two sides' minima.
-    int left = h, right = h;
-    for (int x = std::max(0, u - c.width - 4); x < u; ++x) left = std::min(left, boundary_[x]);
-    for (int x = u1 + 1; x <= std::min(w - 1, u1 + c.width + 4); ++x) right = std::min(right, boundary_[x]);
-    c.boundary = std::min(vb, std::max(u > 0 ? left : right, u1 < w - 1 ? right : left));
-    const int height = vb - c.vTop + 1;
-    const double minW = std::max<double>(cfg_.minWidth, cfg_.minWidthPerRow * (vb - c.boundary));
-    if (c.width < minW) {
-      c.rejected = "narrower than a post at its row";
-    } else if (c.width > maxW) {
-      c.rejected = "wider than a post can be";
-    } else if (height < (c.topCut ? cfg_.minElongationCut : cfg_.minElongation) * c.width) {
-      c.rejected = "not tall enough";
-    } else {
-      // Stands on the field: just above the base, the bar (no wider than maxWidthRatio w) has field
-      // colour on both sides (the goal area behind the post, or the field in front of the carpet edge).
-      const int uc = static_cast<int>(std::lround(c.uBase));
-      const int margin = std::max(2, c.width / 4);
-      const int rows = std::max(3, std::min(height - 1, 2 * c.width + 2));
-      int onField = 0, wideRows = 0;
-      for (int v = vb - 1; v >= std::max(0, vb - rows); --v) {
-        int l = 0, r = 0;
-        const int rw = runWidth(uc, v, &l, &r);
-        if (rw > cfg_.maxWidthRatio * c.width + 2) ++wideRows;
-        if (rw == 0 || rw > cfg_.maxWidthRatio * c.width + 2) continue;
-        int gl = 0, gr = 0;
-        for (int k = 1; k <= margin; ++k) {
-          gl += l - k >= 0 && at(l - k, v) == kGreen;
-          gr += r + k < w && at(r + k, v) == kGreen;
-        }
-        onField += 2 * gl >= margin && 2 * gr >= margin;
-      }
-      // Straightness: the share of 8 rows between base and top where the run is the bar's width.
-      int straight = 0;
-      for (int i = 1; i <= 8; ++i) {
-        const int rw = runWidth(uc, std::max(0, vb - i * (height - 1) / 9));
-        straight += rw >= 0.5 * c.width && rw <= cfg_.maxWidthRatio * c.width + 2;
-      }
-      c.score = 0.5 * onField / rows + 0.5 * straight / 8.0;
-      const bool wholeField = c.boundary <= cfg_.maxGap;  // no field edge beside it: all field
-      int white = 0, all = 0;
-      for (int v = std::max(0, vb - rows); v <= vb; ++v)
-        for (int x = u; x <= u1; ++x) {
-          white += at(x, v) == kWhite;
-          ++all;
-        }
-      if (2 * wideRows > rows) {
-        c.rejected = "inside a wider white area above its base";
-      } else if (white < cfg_.minDensity * all) {
-        c.rejected = "not solid white above its base";
-      } else if (onField < cfg_.minFieldRows) {
-        c.rejected = "no field on both sides above its base";
-      } else if (!wholeField && !c.topCut && c.vTop >= c.boundary) {
+      c.boundary = std::max(c.uLeft > 0 ? sides[0] : sides[1], c.uRight < w - 1 ? sides[1] : sides[0]);
+      const int height = vBase - vt + 1;
+      const double wd = uR - uL;
+      c.score = (c.topCut ? 1.0 : std::min(1.0, height / std::max(1.0, wd) / 8)) +
+                std::min(1.0, std::min(A.n, B.n) / static_cast<double>(vb - vt + 1)) + (vBase >= c.boundary ? 1 : 0);
+      if (base < 0) {
+        c.rejected = "no field below its base";
+      } else if (wd < std::max(minW, cfg_.minWidthPerRow * (vBase - c.boundary))) {
+        c.rejected = "narrower than a post at its row";
+      } else if (wd > maxW) {
+        c.rejected = "wider than a post can be";
+      } else if (height < (c.topCut ? cfg_.minElongationCut : cfg_.minElongation) * wd) {
+        c.rejected = "not tall enough";
+      } else if (vBase < c.boundary - std::max<double>(cfg_.maxGap, 0.5 * wd) &&
+                 (vBase < c.boundary - 2 * wd || !fieldDown(c.uBase, wd, vBase + 1, static_cast<int>(c.boundary)))) {
+        c.rejected = "base above the field boundary";
+      } else if (!c.topCut && c.vTop > c.boundary - cfg_.minRise * wd) {
         c.rejected = "does not rise above the field boundary (on the ground)";
-      } else if (wholeField) {
-        // Only the field around it: a line running away from the camera narrows towards its far end.
-        int widths[4];
-        for (int i = 0; i < 4; ++i) widths[i] = runWidth(uc, std::max(0, vb - (i + 1) * height / 5));
-        const double lower = 0.5 * (widths[0] + widths[1]), upper = 0.5 * (widths[2] + widths[3]);
-        if (upper < cfg_.minTaper * lower) c.rejected = "narrows upwards (a line on the ground)";
+      } else {
+        // Just above the base: a bright interior against the field on both sides, and a plain bar.
+        const int rows = std::max(1, std::min(height - 1, 2 * static_cast<int>(wd) + 2));
+        double in = 0, inU = 0, inV = 0, nIn = 0, side[2] = {0, 0}, nSide[2] = {0, 0}, all[2] = {0, 0};
+        double sideU[2] = {0, 0}, sideV[2] = {0, 0};
+        // Rows just above the base and (for the field beside and in front of the foot) 3 below it.
+        for (int r = std::min(h - 1, vBase + 3); r > vBase - rows && r >= 0; --r) {
+          const double l = A.at(r), rr = B.at(r), m = std::max(1.0, 0.25 * (rr - l));
+          for (int x = static_cast<int>(std::ceil(l + m)); x <= static_cast<int>(std::floor(rr - m)) && r <= vBase; ++x)
+            if (x >= 0 && x < w) {
+              in += at(x, r);
+              inU += img.cb(x, r);
+              inV += img.cr(x, r);
+              nIn += 1;
+            }
+          const int half = std::max(2, static_cast<int>(0.5 * (rr - l)));
+          for (int k = 2; k < 2 + half; ++k) {
+            const int xs[2] = {static_cast<int>(std::lround(l)) - k, static_cast<int>(std::lround(rr)) + k};
+            for (int s = 0; s < 2; ++s) {
+              if (xs[s] < 0 || xs[s] >= w) continue;
+              all[s] += 1;
+              if (!field(xs[s], r)) continue;
+              side[s] += at(xs[s], r);
+              sideU[s] += img.cb(xs[s], r);
+              sideV[s] += img.cr(xs[s], r);
+              nSide[s] += 1;
+            }
+          }
+        }
+        int interior = 0;
+        for (int r = vt; r <= vBase; ++r) {
+          const double l = A.at(r), rr = B.at(r), m = std::max(2.0, 0.25 * (rr - l));
+          bool any = false;
+          for (int x = static_cast<int>(std::ceil(l + m)); x <= static_cast<int>(std::floor(rr - m)) && !any; ++x)
+            any = x >= 0 && x < w && edge(x, r);
+          interior += any;
+        }
+        const double inMean = nIn > 0 ? in / nIn : 0,
+                     inSat = nIn > 0 ? std::hypot(inU / nIn - 128, inV / nIn - 128) : 0;
+        bool fieldSide = false, brighter = true;
+        for (int s = 0; s < 2; ++s) {
+          if (nSide[s] < 0.25 * all[s] || nSide[s] < 1) continue;
+          fieldSide = true;
+          // White: brighter than the carpet beside it, or (a shaded face) greyer than it.
+          const double sideSat = std::hypot(sideU[s] / nSide[s] - 128, sideV[s] / nSide[s] - 128);
+          brighter = brighter && (inMean >= side[s] / nSide[s] + 0.5 * cfg_.minEdgeContrast || inSat <= 0.5 * sideSat);
+        }
+        if (!fieldSide) {
+          c.rejected = "no field beside its base";
+        } else if (!brighter) {
+          c.rejected = "not brighter than the field beside its base";
+        } else if (interior > cfg_.maxInteriorEdges * (vBase - vt + 1)) {
+          c.rejected = "textured inside (edges within the bar)";
+        }
       }
+      candidates_.push_back(c);
     }
-    candidates_.push_back(c);
-    u = u1 + 1;
-  }
   for (const WhitePost& c : candidates_)
     if (!c.rejected) posts_.push_back(c);
   std::sort(posts_.begin(), posts_.end(), [](const WhitePost& a, const WhitePost& b) {
     return a.score != b.score ? a.score > b.score : a.width > b.width;
   });
-  std::vector<WhitePost> kept;
+  kept_.clear();
   for (const WhitePost& p : posts_) {
     bool overlaps = false;
-    for (const WhitePost& q : kept) overlaps = overlaps || (p.uLeft <= q.uRight + 2 && p.uRight >= q.uLeft - 2);
-    if (!overlaps && static_cast<int>(kept.size()) < cfg_.maxPosts) kept.push_back(p);
+    for (const WhitePost& q : kept_) overlaps = overlaps || (p.uLeft <= q.uRight + 2 && p.uRight >= q.uLeft - 2);
+    if (!overlaps && static_cast<int>(kept_.size()) < cfg_.maxPosts) kept_.push_back(p);
   }
-  posts_.swap(kept);
+  posts_.swap(kept_);
   return posts_;
 }
 

@@ -1,10 +1,11 @@
-// White posts of the modern fields (GoalConfig::white, the detector of white_posts.h): a drawn frame with
-// a post, a goal line, a field line and a line running away from the camera; and the 36 labelled
-// RoboEireann images (../shared/data/modern/roboeireann_labeled, YOLO labels, class 2 = goalpost with
-// its box at the post's base). The labelled images have no camera pose and no colour table: the
-// detector calibrates the field colour on each image itself. They are the test set: nothing in the
-// detector is fitted to them. Split by name order, the first 18 were looked at while the detector was
-// written (development), the last 18 were not (held out); both halves are reported.
+// White posts of the modern fields (GoalConfig::white, the edge-based detector of white_posts.h): drawn
+// frames (a post on a goal line, a field line, a line running away from the camera, a post in front of
+// a wall brighter than itself, a short bar standing on the field like a robot's leg); and the 36
+// labelled RoboEireann images (../shared/data/modern/roboeireann_labeled, YOLO labels, class 2 =
+// goalpost with its box at the post's base). The labelled images have no camera pose and no colour
+// table: the detector calibrates the field colour on each image itself. They are the test set: nothing
+// in the detector is fitted to them. Split by name order, the first 18 were looked at while the
+// detector was written (development), the last 18 were not (held out); both halves are reported.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,13 +33,14 @@ void fill(Image& img, int u0, int v0, int u1, int v1, int y, int cb, int cr) {
     }
 }
 
-// Grey wall above row 100, green field below with a little texture, a white post (u 300..313, rows
-// 30..219) standing on the field, a goal line (rows 220..225) under it, a wide horizontal field line
-// (rows 350..357) and a line running away from the camera that narrows from 30 to 6 pixels (rows
-// 120..470).
-Image drawnFrame() {
+// A wall (luma `wall`) above row 100, green field below with a little texture, a white post (u 300..313,
+// rows 30..219, luma 190) standing on the field, a goal line (rows 220..225) under it, a wide
+// horizontal field line (rows 350..357) and a line running away from the camera that narrows from 30
+// to 6 pixels (rows 120..470); with `leg`, a white bar as wide as the post but only 60 rows tall
+// (u 100..113, rows 160..219) standing on the field below the boundary, as a robot's leg.
+Image drawnFrame(int wall = 90, bool leg = false) {
   Image img(640, 480);
-  fill(img, 0, 0, 640, 100, 90, 128, 128);
+  fill(img, 0, 0, 640, 100, wall, 128, 128);
   for (int v = 100; v < 480; ++v)
     for (int u = 0; u < 640; u += 2) {
       const int t = ((u * 7 + v * 13) % 11) - 5;  // texture, deterministic
@@ -46,7 +48,8 @@ Image drawnFrame() {
     }
   fill(img, 0, 220, 640, 226, 200, 126, 126);   // goal line
   fill(img, 300, 30, 314, 220, 190, 127, 127);  // post
-  fill(img, 0, 350, 640, 358, 200, 126, 126);   // field line
+  if (leg) fill(img, 100, 160, 114, 220, 190, 127, 127);
+  fill(img, 0, 350, 640, 358, 200, 126, 126);  // field line
   for (int v = 120; v < 470; ++v) {
     const int half = 3 + (v - 120) * 12 / 350;
     fill(img, 520 - half, v, 520 + half, v + 1, 200, 126, 126);
@@ -64,6 +67,53 @@ TEST(WhitePosts, FindsTheDrawnPostAndNotTheLines) {
   EXPECT_NEAR(posts[0].vBase, 225, 2);  // the lowest white row above green: the goal line's lower edge
   EXPECT_NEAR(posts[0].width, 14, 2);
   EXPECT_LE(posts[0].vTop, 32);
+}
+
+// The post is darker than the wall behind it and brighter than the field: its edges change polarity
+// at the boundary, and no single white threshold separates it from the wall (the previous detector's
+// white class merged the two).
+TEST(WhitePosts, FindsAPostInFrontOfABrighterWall) {
+  const Image img = drawnFrame(235);
+  WhitePostDetector det;
+  const std::vector<WhitePost>& posts = det.detect(img.view());
+  ASSERT_EQ(det.status(), nullptr);
+  ASSERT_EQ(posts.size(), 1u);
+  EXPECT_NEAR(posts[0].uBase, 306.5, 1.5);
+  EXPECT_NEAR(posts[0].vBase, 225, 2);
+  EXPECT_LE(posts[0].vTop, 32);
+}
+
+// A bar as wide as a post standing on the field but ending below the field boundary (a robot's leg,
+// a box) is not a post: a post is 0.8 m tall, higher than the camera, so it rises above the boundary.
+TEST(WhitePosts, AShortBarOnTheFieldIsNotAPost) {
+  const Image img = drawnFrame(90, true);
+  WhitePostDetector det;
+  const std::vector<WhitePost>& posts = det.detect(img.view());
+  ASSERT_EQ(posts.size(), 1u);
+  EXPECT_NEAR(posts[0].uBase, 306.5, 1.5);
+  bool legSeen = false;
+  for (const WhitePost& c : det.candidates())
+    if (std::abs(c.uBase - 106.5) < 3 && std::abs(c.vBase - 225) < 4) {
+      legSeen = true;
+      ASSERT_NE(c.rejected, nullptr);
+    }
+  EXPECT_TRUE(legSeen) << "the leg's two edges were not paired into a candidate";
+}
+
+// detectGoals keeps one detector per thread: a second call with another configuration uses it.
+TEST(WhitePosts, GoalModeFollowsTheConfigurationFromCallToCall) {
+  const Image img = drawnFrame();
+  const ImageView view = img.view();
+  FrameContext ctx;
+  ctx.image = &view;
+  GoalConfig cfg;
+  cfg.yellow = cfg.blue = false;
+  cfg.white = true;
+  EXPECT_EQ(detectGoals(ctx, cfg).posts.size(), 1u);
+  cfg.whitePosts.maxWidth = 10;  // narrower than the drawn post
+  EXPECT_EQ(detectGoals(ctx, cfg).posts.size(), 0u);
+  cfg.whitePosts.maxWidth = WhitePostConfig{}.maxWidth;
+  EXPECT_EQ(detectGoals(ctx, cfg).posts.size(), 1u);
 }
 
 TEST(WhitePosts, GoalModeReportsThePostAndItsGroundPoint) {
@@ -200,18 +250,19 @@ ModernScores runModern() {
 }
 
 // Enabled: the mode runs on every labelled image (the same work under qemu) and keeps at least the
-// regression floors below: round figures under what it reached when written (recall 11/39, 28 %,
-// precision 11/34, 32 %; docs/detection-goals.md). They are not the target.
+// regression floors below: round figures under what it reached when written (recall 13/39, 33 %,
+// precision 13/25, 52 %; docs/detection-goals.md). They are not the target.
 TEST(GoalsModern, WhitePostsOnRoboEireann) {
   const ModernScores s = runModern();
   EXPECT_EQ(s.total.labels, 39);
-  EXPECT_GE(s.total.matched * 5, s.total.labels) << "recall below 20 %";
-  EXPECT_GE(s.total.foundMatched * 4, s.total.found) << "precision below 25 %";
+  EXPECT_GE(s.total.matched * 4, s.total.labels) << "recall below 25 %";
+  EXPECT_GE(s.total.foundMatched * 5, s.total.found * 2) << "precision below 40 %";
 }
 
 // The target, goalpost recall of at least 60 % (with a precision of at least 50 %): NOT MET
-// (recall 11/39, 28 %: development half 10/21, held-out half 1/18; precision 11/34), so disabled;
-// run with --gtest_also_run_disabled_tests.
+// by the edge-based detector (recall 13/39, 33 %: development half 11/21, held-out half 2/18;
+// precision 13/25, 52 %; before it, the white-threshold detector: 11/39, 10/21, 1/18, precision
+// 11/34), so disabled; run with --gtest_also_run_disabled_tests.
 TEST(GoalsModern, DISABLED_WhitePostRecallAtLeast60Percent) {
   const ModernScores s = runModern();
   EXPECT_GE(s.total.matched * 10, s.total.labels * 6);
