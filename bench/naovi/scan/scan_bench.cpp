@@ -11,6 +11,9 @@
 //   BM_ScanRunsBlobs         BM_ScanPipeline + blobs of the runs
 //   BM_CmvisionBaseline      full classify + row run-length encoding + connected components + regions
 //   BM_Grid4                 grid segmentation, every 4th pixel of every 4th row (table 8.1)
+//   BM_FullClassifyPose      BM_FullClassify on the frames of three camera poses (scene.h)
+//   BM_ScanPipelinePose      BM_ScanPipeline per pose: fixed 4/16/1/0, adaptive (0.10 m and 0.065 m
+//                            balls), fixed 8/16/4/0 refined
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -24,12 +27,10 @@ namespace {
 
 using namespace naovi;
 
-// The same rendered frame and LUT boxes as the callgrind driver (scan_ipp.cpp).
+// The same rendered frames and LUT boxes as the callgrind driver (scan_ipp.cpp); pose 0 is the frame
+// of the original benchmarks, 1 and 2 the camera pitched down a lot and nearly level (scene.h).
 using Fixture = benchscene::Scene;
-Fixture& fx() {
-  static Fixture f;
-  return f;
-}
+Fixture& fx(int pose = 0) { return benchscene::scene(pose); }
 
 void BM_FullClassify(benchmark::State& st) {
   Fixture& f = fx();
@@ -147,6 +148,49 @@ void BM_Grid4(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_Grid4);
+
+// ---- The camera-aware scan grid against full classification, per camera pose (arg 0: pose) ----
+
+void BM_FullClassifyPose(benchmark::State& st) {
+  Fixture& f = fx(static_cast<int>(st.range(0)));
+  std::vector<std::uint8_t> out(320 * 240);
+  for (auto _ : st) {
+    f.lut.classify(f.image.view(), out.data(), 320);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_FullClassifyPose)->Arg(0)->Arg(1)->Arg(2);
+
+// Arg 1: 0 the default fixed grid 4/16/1/0; 1 the adaptive grid (defaults: 0.10 m ball, 0.05 m lines,
+// spacing 2..16, step 1..8, bands of 8 rows; upper scanlines as the fixed grid); 2 the adaptive grid
+// designed for the 2009 ball (0.065 m); 3 the fixed 8/16/4/0 refined.
+scan::ScanlineConfig poseConfig(int mode) {
+  scan::ScanlineConfig c;
+  if (mode == 1 || mode == 2) c.adaptive = true;
+  if (mode == 2) c.ballDiameter = 0.065;
+  if (mode == 3) {
+    c.lowerSpacing = 8;
+    c.step = 4;
+  }
+  return c;
+}
+
+// Horizon + field boundary + runs (for the adaptive grid also the grid from the camera model).
+void BM_ScanPipelinePose(benchmark::State& st) {
+  Fixture& f = fx(static_cast<int>(st.range(0)));
+  const auto cls = scan::lutClassifier(f.lut);
+  scan::ScanlineSegmenter seg(320, 240, poseConfig(static_cast<int>(st.range(1))));
+  for (auto _ : st) {
+    const geometry::Horizon h = f.camera.horizon();
+    benchmark::DoNotOptimize(h);
+    const scan::FieldBoundary fb = scan::findFieldBoundary(f.image.view(), f.camera, cls);
+    seg.segment(f.image.view(), fb, cls, &f.camera);
+    benchmark::DoNotOptimize(seg.runCount());
+  }
+  st.counters["runs"] = seg.runCount();
+  st.counters["samples"] = static_cast<double>(seg.samples());
+}
+BENCHMARK(BM_ScanPipelinePose)->ArgsProduct({{0, 1, 2}, {0, 1, 2, 3}});
 
 }  // namespace
 

@@ -3,7 +3,11 @@
 //   valgrind --tool=callgrind --toggle-collect='stage_*' naovi_scan_ipp STAGE N [LOWER UPPER STEP FINE]
 // STAGE: full (BitLut::classify of the whole frame), horizon, boundary (findFieldBoundary),
 // segment (ScanlineSegmenter::segment on a boundary found once), pipeline (horizon + boundary +
-// segment, as BM_ScanPipeline), reference (segmentReference).
+// segment, as BM_ScanPipeline), reference (segmentReference); apipeline and asegment: the same with
+// the camera-aware grid (ScanlineConfig::adaptive, the grid computed from the camera each frame; with
+// LOWER .. FINE given, the adaptive grid's anchor spacing and upper scanlines; BALL_M sets the ball
+// diameter). STAGE:POSE picks the frame of camera pose 0, 1 or 2 (scene.h; default 0), e.g.
+//   valgrind --tool=callgrind --toggle-collect='stage_*' naovi_scan_ipp apipeline:1 10
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -15,7 +19,9 @@
 using namespace naovi;
 
 namespace {
-auto& S() { return benchscene::scene(); }
+int gPose = 0;
+const geometry::CameraModel* gCamera = nullptr;  // the camera for the adaptive grid, null for the fixed one
+auto& S() { return benchscene::scene(gPose); }
 
 __attribute__((noinline)) unsigned stage_full(std::uint8_t* out) {
   S().lut.classify(S().image.view(), out, 320);
@@ -29,11 +35,11 @@ __attribute__((noinline)) scan::FieldBoundary stage_boundary() {
   return scan::findFieldBoundary(S().image.view(), S().camera, scan::lutClassifier(S().lut));
 }
 __attribute__((noinline)) unsigned stage_segment(scan::ScanlineSegmenter& seg, const scan::FieldBoundary& fb) {
-  seg.segment(S().image.view(), fb, scan::lutClassifier(S().lut));
+  seg.segment(S().image.view(), fb, scan::lutClassifier(S().lut), gCamera);
   return static_cast<unsigned>(seg.runCount());
 }
 __attribute__((noinline)) unsigned stage_reference(scan::ScanlineSegmenter& seg, const scan::FieldBoundary& fb) {
-  seg.segmentReference(S().image.view(), fb, scan::lutClassifier(S().lut));
+  seg.segmentReference(S().image.view(), fb, scan::lutClassifier(S().lut), gCamera);
   return static_cast<unsigned>(seg.runCount());
 }
 __attribute__((noinline)) unsigned stage_pipeline(scan::ScanlineSegmenter& seg) {
@@ -45,9 +51,23 @@ __attribute__((noinline)) unsigned stage_pipeline(scan::ScanlineSegmenter& seg) 
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: naovi_scan_ipp full|horizon|boundary|segment|pipeline|reference [N [L U S F]]\n");
+    std::fprintf(stderr,
+                 "usage: naovi_scan_ipp full|horizon|boundary|segment|pipeline|reference|asegment|apipeline[:POSE] "
+                 "[N [L U S F [BALL_M]]]\n");
     return 2;
   }
+  char stage[64];
+  std::snprintf(stage, sizeof stage, "%s", argv[1]);
+  if (char* colon = std::strchr(stage, ':')) {
+    *colon = 0;
+    gPose = std::atoi(colon + 1);
+    if (gPose < 0 || gPose >= benchscene::kPoseCount) {
+      std::fprintf(stderr, "naovi_scan_ipp: pose %d out of range 0..%d\n", gPose, benchscene::kPoseCount - 1);
+      return 2;
+    }
+  }
+  const bool adaptive = stage[0] == 'a' && (!std::strcmp(stage, "asegment") || !std::strcmp(stage, "apipeline"));
+  const char* st = adaptive ? stage + 1 : stage;
   const int n = argc > 2 ? std::atoi(argv[2]) : 10;
   scan::ScanlineConfig cfg;
   if (argc > 6) {
@@ -56,11 +76,13 @@ int main(int argc, char** argv) {
     cfg.step = std::atoi(argv[5]);
     cfg.fineRows = std::atoi(argv[6]);
   }
+  cfg.adaptive = adaptive;
+  if (argc > 7) cfg.ballDiameter = std::atof(argv[7]);
+  if (adaptive) gCamera = &S().camera;
   S();  // renders the frame (outside the collected stages)
   scan::ScanlineSegmenter seg(320, 240, cfg);
   std::vector<std::uint8_t> out(320 * 240);
   const scan::FieldBoundary fb = stage_boundary();
-  const char* st = argv[1];
   unsigned sum = 0;
   for (int i = 0; i < n; ++i) {
     if (!std::strcmp(st, "full"))
@@ -78,6 +100,14 @@ int main(int argc, char** argv) {
     else
       return 2;
   }
-  std::printf("%s x %d: runs %d, samples %ld, checksum %u\n", st, n, seg.runCount(), seg.samples(), sum);
+  if (seg.adaptiveActive()) {  // the grid of this frame: per band, rows, spacing / step, ball width, line extent
+    for (std::size_t b = 0; b < seg.bands().size(); ++b) {
+      const auto& band = seg.bands()[b];
+      std::printf("band %3zu: spacing %2d step %d (ball %.1f px, line %.1f px)\n", b * cfg.bandRows, band.spacing,
+                  band.step, band.ballWidth_px, band.lineExtent_px);
+    }
+  }
+  std::printf("%s (pose %d) x %d: runs %d, samples %ld, checksum %u\n", argv[1], gPose, n, seg.runCount(),
+              seg.samples(), sum);
   return 0;
 }

@@ -10,13 +10,23 @@
 
 namespace naovi::benchscene {
 
+// The camera poses of the benchmarks: 0 the frame above (0.5 m, pitch 0.22 rad), 1 pitched down a lot
+// (0.45 m, 0.5 rad: ground from 0.5 m to 2.7 m ahead), 2 nearly level (0.55 m, 0.05 rad: the horizon
+// at row 102, the field boundary below it). Same field, ball and robot.
+struct Pose {
+  double height, pitch;
+};
+constexpr Pose kPoses[] = {{0.5, 0.22}, {0.45, 0.5}, {0.55, 0.05}};
+constexpr int kPoseCount = 3;
+
 struct Scene {
   geometry::CameraModel camera;
   Image image;
   render::Truth truth;
   color::BitLut lut;
-  Scene()
-      : camera(geometry::Intrinsics::naoV3(320, 240), geometry::cameraPose(Eigen::Vector3d(0.05, 0, 0.5), 0.05, 0.22)) {
+  explicit Scene(int pose = 0)
+      : camera(geometry::Intrinsics::naoV3(320, 240),
+               geometry::cameraPose(Eigen::Vector3d(0.05, 0, kPoses[pose].height), 0.05, kPoses[pose].pitch)) {
     render::Scene s;
     s.observer = Eigen::Vector3d(0.8, 0.2, 0.0);
     s.ball = Eigen::Vector2d(1.9, 0.1);
@@ -34,9 +44,9 @@ struct Scene {
   }
 };
 
-inline Scene& scene() {
-  static Scene s;
-  return s;
+inline Scene& scene(int pose = 0) {
+  static Scene s0(0), s1(1), s2(2);
+  return pose == 1 ? s1 : pose == 2 ? s2 : s0;
 }
 
 }  // namespace naovi::benchscene

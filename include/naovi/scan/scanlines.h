@@ -39,6 +39,9 @@ struct Scanline {
   int u = 0, vTop = 0, vBottom = 0;  // rows [vTop, vBottom)
   int firstRun = 0, runCount = 0;
   std::uint8_t level = 0;
+  // The coarsest column spacing this scanline belongs to: its level's spacing on the fixed grid; on the
+  // adaptive grid the column is present in the rows whose spacing (spacingAt) is at most this.
+  int spacing = 0;
 };
 
 struct Blob {
@@ -61,6 +64,28 @@ struct ScanlineConfig {
   // between two grid samples of one class (so every run of at least `step` rows is found, with its
   // exact start and end). false: the runs' edges lie on the grid rows (the old behaviour).
   bool refine = true;
+
+  // ---- The camera-aware grid (off by default; docs/vision.md, "Adaptive scan grid") ----
+  // With `adaptive` and a camera passed to segment(), the scanlines below the boundary follow the
+  // distance each image row sees: per band of `bandRows` rows, from the camera model, the image width of
+  // the smallest ball that reaches into the band (the farthest one: its ground contact on the band's
+  // top row) and the vertical extent of a field line lying across the view there. The columns are then
+  // spaced `ballFraction` x ball width apart (rounded down to a power-of-two multiple of minSpacing,
+  // clamped to [minSpacing, maxSpacing]; the columns nest, so a column present near the bottom of the
+  // image runs up to the boundary) and sampled every `lineFraction` x line extent rows (rounded down,
+  // clamped to [1, maxStep]). `lowerSpacing` stays the anchor: the columns are those of the fixed grid
+  // at lowerSpacing and their power-of-two refinements (u = lowerSpacing / 2 mod s for spacing s), so
+  // without a camera (nullptr) the adaptive segmenter samples exactly the fixed grid's columns and rows.
+  // `fineRows` does not apply to the adaptive rows; above the boundary nothing changes.
+  bool adaptive = false;
+  double ballDiameter = 0.10;  // metres: the modern SPL ball (0.065 for the 2009 orange ball)
+  double lineWidth = 0.05;     // metres: SPL field lines (2009 and later)
+  double ballFraction = 0.5;   // column spacing over the ball's width: at least 2 columns cross every ball
+  double lineFraction = 1.0;   // rows between samples over a line's extent: with refine, 1 sample in a run finds it
+  int minSpacing = 2;          // columns; lowerSpacing / minSpacing and maxSpacing / lowerSpacing powers of two
+  int maxSpacing = 16;
+  int maxStep = 8;  // rows
+  int bandRows = 8;
 };
 
 class ScanlineSegmenter {
@@ -78,8 +103,33 @@ class ScanlineSegmenter {
   // segment() is tested against; same outputs, slower: every sample is a new row).
   template <class Classifier>
   void segmentReference(const ImageView& img, const FieldBoundary& fb, const Classifier& cls);
-  // Joins runs into blobs (classes other than 0); skipClass (e.g. green) is not joined.
+  // The same with the camera-aware grid when config().adaptive and camera is not null (the grid is
+  // computed from the camera for this frame); otherwise the fixed grid, exactly as segment() above.
+  // camera must describe img (same size).
+  template <class Classifier>
+  void segment(const ImageView& img, const FieldBoundary& fb, const Classifier& cls,
+               const geometry::CameraModel* camera);
+  template <class Classifier>
+  void segmentReference(const ImageView& img, const FieldBoundary& fb, const Classifier& cls,
+                        const geometry::CameraModel* camera);
+  // Joins runs into blobs (classes other than 0); skipClass (e.g. green) is not joined. On the adaptive
+  // grid, a column's neighbours at row v are the columns spacingAt(0, v) away.
   void makeBlobs(ClassIndex skipClass = 0);
+
+  // The grid of the last segment(): the column spacing at row v for a level (the level's fixed spacing
+  // unless the adaptive grid was used, then the band's spacing below the boundary) and the rows between
+  // samples there (the coarse step; fine rows and refinement aside).
+  int spacingAt(int level, int v) const;
+  int stepAt(int level, int v) const;
+  bool adaptiveActive() const { return gridOn_; }
+  // The adaptive grid's bands computed by the last segment with a camera (for tests and the docs):
+  // per band of config().bandRows rows, the ball width and line extent the grid was designed for
+  // (pixels; 0 when the band reaches the horizon: it is then sampled finest).
+  struct Band {
+    double ballWidth_px = 0, lineExtent_px = 0;
+    int spacing = 0, step = 0;  // after the monotone pass (never coarser than the band below)
+  };
+  const std::vector<Band>& bands() const { return bands_; }
 
   const std::vector<Scanline>& scanlines() const { return lines_; }
   const Run* runs() const { return runs_.data(); }
@@ -98,12 +148,19 @@ class ScanlineSegmenter {
   void check(const ImageView& img) const;
   // Sets vTop/vBottom of every scanline from the boundary; resets the counters.
   void setBounds(const FieldBoundary& fb);
+  // Computes the adaptive grid from camera (or switches it off: nullptr or !cfg_.adaptive).
+  void setGrid(const geometry::CameraModel* camera);
+  // The adaptive grid's rows: segments [segStart_[i], segStart_[i + 1]) sampled every segStep_[i] rows
+  // (the segment's first row is a grid row); the scanline's vTop is always sampled.
+  int nextGridRow(int r) const;  // first grid row after r (adaptive)
+  long adaptiveSamplesIn(const Scanline& s, int a, int b) const;
   // First row of the coarse part of scanline s (its vTop when it has no fine part).
   int coarseFrom(const Scanline& s) const {
     return s.level == 0 && cfg_.fineRows > 0 ? s.vTop + cfg_.fineRows : s.vTop;
   }
   // Grid samples of scanline s (vTop < vBottom): the fine rows (at least vTop), then every step-th row.
   long gridSamples(const Scanline& s) const {
+    if (gridOn_ && s.level == 0) return adaptiveSamplesIn(s, s.vTop, s.vBottom);
     const int f = coarseFrom(s), fineEnd = std::min(f, s.vBottom), coarse0 = f > s.vTop ? f : s.vTop + cfg_.step;
     return std::max(fineEnd - s.vTop, 1) + (coarse0 < s.vBottom ? (s.vBottom - 1 - coarse0) / cfg_.step + 1 : 0);
   }
@@ -112,6 +169,17 @@ class ScanlineSegmenter {
   Run* walkPlain(const ImageView& img, const Classifier& cls, const Scanline& s, Run* out);
   template <int OY, int OU, int OV, class Classifier>
   Run* walkColumn(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride, const Scanline& s, Run* out);
+  template <int OY, int OU, int OV, class Classifier>
+  Run* walkAdaptive(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride, const Scanline& s, Run* out);
+  // Adaptive grid (cfg_.adaptive): level-0 columns at finest spacing, their coarseness in Scanline::spacing.
+  bool gridOn_ = false;
+  int nLower_ = 0;                       // level-0 scanlines (the first nLower_ of lines_)
+  std::vector<Band> bands_;              // per band of bandRows rows
+  std::vector<int> spacingEnd_;          // per power of two c (index log2 c): rows where spacing <= c minSpacing end
+  std::vector<int> segStart_, segStep_;  // step segments (segStart_ has one more entry: the image height)
+  std::vector<int> segOfRow_;            // the step segment of each row
+  std::vector<int> levelOf_;             // per scanline: log2(spacing / minSpacing)
+  int nSeg_ = 0;
   std::vector<long> runSamples_;  // samples per run (makeBlobs)
   ScanlineConfig cfg_;
   std::size_t perLine_ = 0;  // run slots per scanline
@@ -204,9 +272,11 @@ Run* ScanlineSegmenter::walkPlain(const ImageView& img, const Classifier& cls, c
     cur = c;
     start = v;
   };
+  const bool adaptive = gridOn_ && s.level == 0;
+  auto next = [&](int v) { return adaptive ? nextGridRow(v) : v + (v < f ? 1 : step); };
   // The grid rows one after the other; where the class differs from the previous grid row's and the
   // two are more than one row apart, the rows between them first (refine).
-  for (int prev = s.vTop, v = s.vTop + (s.vTop < f ? 1 : step); v < s.vBottom; prev = v, v += v < f ? 1 : step) {
+  for (int prev = s.vTop, v = next(s.vTop); v < s.vBottom; prev = v, v = next(v)) {
     const ClassIndex c = cls(img, s.u, v);
     if (c == cur) continue;
     if (cfg_.refine)
@@ -223,7 +293,14 @@ Run* ScanlineSegmenter::walkPlain(const ImageView& img, const Classifier& cls, c
 
 template <class Classifier>
 void ScanlineSegmenter::segmentReference(const ImageView& img, const FieldBoundary& fb, const Classifier& cls) {
+  segmentReference(img, fb, cls, nullptr);
+}
+
+template <class Classifier>
+void ScanlineSegmenter::segmentReference(const ImageView& img, const FieldBoundary& fb, const Classifier& cls,
+                                         const geometry::CameraModel* camera) {
   check(img);
+  setGrid(camera);
   setBounds(fb);
   for (Scanline& s : lines_) {
     s.firstRun = nRuns_;
@@ -324,16 +401,63 @@ Run* ScanlineSegmenter::walkColumn(const Classifier& cls, const std::uint8_t* co
   return st.out;
 }
 
+// The adaptive grid's column walk: the step segments one after the other (segment i's grid rows are
+// segStart_[i] + j segStep_[i]), the same sample loop and keyChanged as walkColumn.
+template <int OY, int OU, int OV, class Classifier>
+Run* ScanlineSegmenter::walkAdaptive(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride,
+                                     const Scanline& s, Run* out) {
+  using SK = ScanKey<Classifier>;
+  using Key = decltype(SK::key(cls, 0, 0, 0));
+  const std::uint8_t* p = col + static_cast<std::ptrdiff_t>(s.vTop) * stride;
+  Key key = SK::key(cls, p[OY], p[OU], p[OV]);
+  ColumnRuns st{out, s.vTop, SK::classOf(cls, key), s.level, static_cast<std::int16_t>(s.u), 0};
+  const bool refine = cfg_.refine;
+  int last = s.vTop;  // the last grid row sampled
+  long n = 1;         // grid samples (vTop, then the loop's)
+  for (int i = s.vTop + 1 < height_ ? segOfRow_[s.vTop + 1] : nSeg_; i < nSeg_ && segStart_[i] < s.vBottom; ++i) {
+    const int a = segStart_[i], lo = std::max(a, s.vTop + 1), hi = std::min(segStart_[i + 1], s.vBottom);
+    const int step = segStep_[i];
+    int v = a + (lo - a + step - 1) / step * step;
+    if (v >= hi) continue;
+    n += (hi - v + step - 1) / step;
+    const std::ptrdiff_t inc = stride * step;
+    const std::uint8_t* q = col + static_cast<std::ptrdiff_t>(v) * stride;
+    {
+      const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
+      if (k != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, last, v, key, k, refine);
+      v += step;
+      q += inc;
+    }
+    for (; v < hi; v += step, q += inc) {
+      const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
+      if (__builtin_expect(k != key, 0))
+        key = keyChanged<OY, OU, OV>(st, cls, col, stride, v - step, v, key, k, refine);
+    }
+    last = v - step;
+  }
+  st.emit(s.vBottom, st.cur);
+  samples_ += n + st.refined;
+  return st.out;
+}
+
 template <class Classifier>
 void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, const Classifier& cls) {
+  segment(img, fb, cls, nullptr);
+}
+
+template <class Classifier>
+void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, const Classifier& cls,
+                                const geometry::CameraModel* camera) {
   check(img);
+  setGrid(camera);
   setBounds(fb);
   const bool yuyv = img.format == PixelFormat::YUYV;
   for (Scanline& s : lines_) {
     s.firstRun = nRuns_;
     s.runCount = 0;
     if (s.vTop >= s.vBottom) continue;
-    samples_ += gridSamples(s);
+    const bool adaptiveLine = gridOn_ && s.level == 0;
+    if (!adaptiveLine || !Classifier::kFromYuv) samples_ += gridSamples(s);  // walkAdaptive counts its own
     Run* const first = runs_.data() + nRuns_;
     Run* out = first;
     if constexpr (Classifier::kFromYuv) {
@@ -341,7 +465,14 @@ void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, c
       // that the loop addresses them as immediates.
       const std::uint8_t* col = img.data + 4 * (s.u / 2);
       const bool odd = (s.u & 1) != 0;
-      if (yuyv)
+      if (adaptiveLine) {
+        if (yuyv)
+          out = odd ? walkAdaptive<2, 1, 3>(cls, col, img.stride, s, out)
+                    : walkAdaptive<0, 1, 3>(cls, col, img.stride, s, out);
+        else
+          out = odd ? walkAdaptive<3, 0, 2>(cls, col, img.stride, s, out)
+                    : walkAdaptive<1, 0, 2>(cls, col, img.stride, s, out);
+      } else if (yuyv)
         out =
             odd ? walkColumn<2, 1, 3>(cls, col, img.stride, s, out) : walkColumn<0, 1, 3>(cls, col, img.stride, s, out);
       else

@@ -1,6 +1,8 @@
 #include "naovi/scan/scanlines.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -35,6 +37,26 @@ void joinNeighbours(const Run* runs, int a0, int a1, int b0, int b1, ClassIndex 
       ++j;
   }
 }
+
+// The same restricted to rows [r0, r1): two runs are joined when they overlap within those rows (the
+// adaptive grid's columns are neighbours only in the rows of one spacing).
+void joinNeighboursIn(const Run* runs, int a0, int a1, int b0, int b1, ClassIndex skip, std::vector<int>& parent,
+                      int r0, int r1) {
+  int i = a0, j = b0;
+  while (i < a1 && j < b1) {
+    const Run& a = runs[i];
+    const Run& b = runs[j];
+    const int lo = std::max<int>(std::max<int>(a.start, b.start), r0);
+    const int hi = std::min<int>(std::min<int>(a.end, b.end), r1);
+    if (lo < hi && a.cls == b.cls && a.cls != 0 && a.cls != skip) unite(parent, i, j);
+    if (a.end < b.end)
+      ++i;
+    else
+      ++j;
+  }
+}
+
+bool powerOfTwo(int n) { return n > 0 && (n & (n - 1)) == 0; }
 
 // Turns union-find roots into blobs; vertical: Run.u is a column and start/end rows, else the reverse.
 int collectBlobs(const Run* runs, int nRuns, ClassIndex skip, bool vertical, int spacing, std::vector<int>& parent,
@@ -102,19 +124,64 @@ ScanlineSegmenter::ScanlineSegmenter(int width, int height, const ScanlineConfig
                                 std::to_string(cfg.step) + ")");
   if (cfg.fineRows < 0)
     throw std::invalid_argument("ScanlineConfig: fineRows must be >= 0 (got " + std::to_string(cfg.fineRows) + ")");
+  if (cfg.adaptive) {
+    const auto finitePositive = [](double x) { return std::isfinite(x) && x > 0; };
+    if (cfg.minSpacing < 1 || cfg.lowerSpacing % cfg.minSpacing != 0 ||
+        !powerOfTwo(cfg.lowerSpacing / cfg.minSpacing) || cfg.maxSpacing % cfg.lowerSpacing != 0 ||
+        !powerOfTwo(cfg.maxSpacing / cfg.lowerSpacing))
+      throw std::invalid_argument(
+          "ScanlineConfig (adaptive): need minSpacing >= 1 and lowerSpacing / minSpacing, maxSpacing / lowerSpacing "
+          "powers of two (got minSpacing " +
+          std::to_string(cfg.minSpacing) + ", lowerSpacing " + std::to_string(cfg.lowerSpacing) + ", maxSpacing " +
+          std::to_string(cfg.maxSpacing) + ")");
+    if (cfg.maxStep < 1 || cfg.bandRows < 1)
+      throw std::invalid_argument("ScanlineConfig (adaptive): maxStep and bandRows must be >= 1 (got " +
+                                  std::to_string(cfg.maxStep) + ", " + std::to_string(cfg.bandRows) + ")");
+    if (!finitePositive(cfg.ballDiameter) || !finitePositive(cfg.lineWidth) || !finitePositive(cfg.ballFraction) ||
+        !finitePositive(cfg.lineFraction))
+      throw std::invalid_argument(
+          "ScanlineConfig (adaptive): ballDiameter, lineWidth, ballFraction and lineFraction must be positive (got " +
+          std::to_string(cfg.ballDiameter) + ", " + std::to_string(cfg.lineWidth) + ", " +
+          std::to_string(cfg.ballFraction) + ", " + std::to_string(cfg.lineFraction) + ")");
+  }
   for (int level = 0; level < 2; ++level) {
-    const int sp = level == 0 ? cfg.lowerSpacing : cfg.upperSpacing;
-    for (int u = sp / 2; u < width; u += sp) {
+    const int sp = level == 0 ? (cfg.adaptive ? cfg.minSpacing : cfg.lowerSpacing) : cfg.upperSpacing;
+    // The adaptive columns: u = lowerSpacing / 2 mod minSpacing, so that those of spacing lowerSpacing
+    // are the fixed grid's; a column's spacing is the coarsest power-of-two multiple of minSpacing (up
+    // to maxSpacing) whose grid, anchored at lowerSpacing / 2, contains it.
+    const int anchor = cfg.lowerSpacing / 2;
+    for (int u = level == 0 && cfg.adaptive ? anchor % sp : sp / 2; u < width; u += sp) {
       Scanline s;
       s.u = u;
       s.level = static_cast<std::uint8_t>(level);
+      s.spacing = sp;
+      if (level == 0 && cfg.adaptive)
+        while (2 * s.spacing <= cfg.maxSpacing &&
+               ((u - anchor) % (2 * s.spacing) + 2 * s.spacing) % (2 * s.spacing) == 0)
+          s.spacing *= 2;
       lines_.push_back(s);
+      nLower_ += level == 0;
     }
   }
+  if (cfg.adaptive) {
+    levelOf_.assign(lines_.size(), 0);
+    for (std::size_t i = 0; i < lines_.size(); ++i)
+      while ((cfg.minSpacing << levelOf_[i]) < lines_[i].spacing) ++levelOf_[i];
+    int levels = 1;
+    while ((cfg.minSpacing << (levels - 1)) < cfg.maxSpacing) ++levels;
+    spacingEnd_.assign(static_cast<std::size_t>(levels), height);
+    const int nb = (height + cfg.bandRows - 1) / cfg.bandRows;
+    bands_.assign(static_cast<std::size_t>(nb), Band{});
+    segStart_.assign(static_cast<std::size_t>(nb) + 1, height);
+    segStep_.assign(static_cast<std::size_t>(nb), 1);
+    segOfRow_.assign(static_cast<std::size_t>(height), 0);
+  }
   // At most one run per sample: a scanline of `height` rows has at most height / step + 1 grid samples
-  // (plus the fine rows), and with refinement at most one sample per row.
-  perLine_ = cfg.refine ? static_cast<std::size_t>(height) + 2
-                        : static_cast<std::size_t>(std::min(std::max(cfg.fineRows, 0), height) + height / cfg.step + 2);
+  // (plus the fine rows), and with refinement at most one sample per row (the adaptive grid may sample
+  // every row).
+  perLine_ = cfg.refine || cfg.adaptive
+                 ? static_cast<std::size_t>(height) + 2
+                 : static_cast<std::size_t>(std::min(std::max(cfg.fineRows, 0), height) + height / cfg.step + 2);
   runs_.resize(lines_.size() * perLine_);
   parent_.resize(runs_.size());
   blobOf_.resize(runs_.size());
@@ -123,6 +190,7 @@ ScanlineSegmenter::ScanlineSegmenter(int width, int height, const ScanlineConfig
 }
 
 long ScanlineSegmenter::samplesIn(const Scanline& s, int a, int b) const {
+  if (gridOn_ && s.level == 0) return adaptiveSamplesIn(s, a, b);
   a = std::max(a, s.vTop);
   b = std::min(b, s.vBottom);
   if (a >= b) return 0;
@@ -137,6 +205,118 @@ long ScanlineSegmenter::samplesIn(const Scanline& s, int a, int b) const {
     if (first < b) n += (b - first + cfg_.step - 1) / cfg_.step;
   }
   return n;
+}
+
+long ScanlineSegmenter::adaptiveSamplesIn(const Scanline& s, int a, int b) const {
+  a = std::max(a, s.vTop);
+  b = std::min(b, s.vBottom);
+  if (a >= b) return 0;
+  long n = a == s.vTop ? 1 : 0;
+  const int lo0 = std::max(a, s.vTop + 1);
+  for (int i = 0; i < nSeg_; ++i) {
+    const int start = segStart_[i], step = segStep_[i];
+    const int lo = std::max(lo0, start), hi = std::min(b, segStart_[i + 1]);
+    if (lo >= hi) continue;
+    const int first = start + (lo - start + step - 1) / step * step;
+    if (first < hi) n += (hi - first + step - 1) / step;
+  }
+  return n;
+}
+
+int ScanlineSegmenter::nextGridRow(int r) const {
+  const int v = r + 1;
+  for (int i = 0; i < nSeg_; ++i) {
+    const int start = segStart_[i], end = segStart_[i + 1];
+    if (v >= end) continue;
+    const int step = segStep_[i];
+    const int g = start + (v - start + step - 1) / step * step;
+    return std::min(g, end);
+  }
+  return v;
+}
+
+int ScanlineSegmenter::spacingAt(int level, int v) const {
+  if (level != 0) return cfg_.upperSpacing;
+  if (!gridOn_) return cfg_.lowerSpacing;
+  const int b = std::min(std::max(v, 0) / cfg_.bandRows, static_cast<int>(bands_.size()) - 1);
+  return bands_[b].spacing;
+}
+
+int ScanlineSegmenter::stepAt(int level, int v) const {
+  if (level != 0 || !gridOn_) return cfg_.step;
+  const int b = std::min(std::max(v, 0) / cfg_.bandRows, static_cast<int>(bands_.size()) - 1);
+  return bands_[b].step;
+}
+
+void ScanlineSegmenter::setGrid(const geometry::CameraModel* camera) {
+  gridOn_ = cfg_.adaptive && camera != nullptr;
+  if (!gridOn_) return;
+  const geometry::Intrinsics& k = camera->intrinsics();
+  if (k.width != width_ || k.height != height_)
+    throw std::invalid_argument("ScanlineSegmenter: camera model is " + std::to_string(k.width) + "x" +
+                                std::to_string(k.height) + ", segmenter was made for " + std::to_string(width_) + "x" +
+                                std::to_string(height_));
+  const Eigen::Isometry3d& pose = camera->cameraToRobot();
+  const double h = pose.translation().z();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Distance from the camera to the ground point seen at (u, v); infinite at or above the horizon.
+  const auto range = [&](double u, double v) {
+    const Eigen::Vector3d d = pose.linear() * camera->pixelToRay(u, v);
+    if (!(h > 0) || !(d.z() < 0)) return kInf;
+    const double r = h * d.norm() / -d.z();
+    return std::isfinite(r) ? r : kInf;
+  };
+  const int nb = static_cast<int>(bands_.size()), f = cfg_.minSpacing;
+  const double w = width_;
+  double left = range(0, 0), right = range(w, 0);
+  for (int b = 0; b < nb; ++b) {
+    const double y1 = std::min((b + 1) * cfg_.bandRows, height_);
+    const double l = range(0, y1), r = range(w, y1);
+    // The farthest ground point of the band (its corners: along a row the range is largest at an end,
+    // and it changes monotonically down a column of a level camera; the max of the four covers both).
+    const double rho = std::max(std::max(left, right), std::max(l, r));
+    left = l;
+    right = r;
+    Band& band = bands_[b];
+    // A ball whose ground contact is at range rho: about fx D / rho pixels wide (nearer balls, lower in
+    // the image, are larger; off the optical axis the image of a sphere is wider, never narrower).
+    band.ballWidth_px = std::isfinite(rho) ? k.fx * cfg_.ballDiameter / rho : 0;
+    // A line of width w across the view at range rho spans fy w h / rho^2 rows (d row / d elevation is
+    // fy / cos^2 of the angle off the optical axis, at least fy; the elevation changes by h w / rho^2).
+    band.lineExtent_px = std::isfinite(rho) ? k.fy * cfg_.lineWidth * h / (rho * rho) : 0;
+    int sp = f;
+    const double target = cfg_.ballFraction * band.ballWidth_px;
+    while (2 * sp <= cfg_.maxSpacing && 2 * sp <= target) sp *= 2;
+    band.spacing = sp;
+    const double st = std::floor(cfg_.lineFraction * band.lineExtent_px);
+    band.step = st >= cfg_.maxStep ? cfg_.maxStep : st >= 1 ? static_cast<int>(st) : 1;
+  }
+  // Never coarser than the band below (farther rows never get a coarser grid than nearer ones): the
+  // columns of each spacing then cover one contiguous range of rows, and so do the steps.
+  for (int b = nb - 2; b >= 0; --b) {
+    bands_[b].spacing = std::min(bands_[b].spacing, bands_[b + 1].spacing);
+    bands_[b].step = std::min(bands_[b].step, bands_[b + 1].step);
+  }
+  for (std::size_t lev = 0; lev < spacingEnd_.size(); ++lev) {
+    const int c = f << lev;
+    int end = height_;
+    for (int b = 0; b < nb; ++b)
+      if (bands_[b].spacing > c) {
+        end = b * cfg_.bandRows;
+        break;
+      }
+    spacingEnd_[lev] = end;
+  }
+  nSeg_ = 0;
+  for (int b = 0; b < nb; ++b) {
+    if (nSeg_ > 0 && segStep_[nSeg_ - 1] == bands_[b].step) continue;
+    segStart_[nSeg_] = b * cfg_.bandRows;
+    segStep_[nSeg_] = bands_[b].step;
+    ++nSeg_;
+  }
+  segStart_[nSeg_] = height_;
+  for (int i = 0; i < nSeg_; ++i)
+    for (int v = segStart_[i]; v < segStart_[i + 1]; ++v) segOfRow_[v] = i;
 }
 
 void ScanlineSegmenter::check(const ImageView& img) const {
@@ -164,6 +344,12 @@ void ScanlineSegmenter::setBounds(const FieldBoundary& fb) {
     if (s.level == 0) {
       s.vTop = boundary;
       s.vBottom = height_;
+      if (cfg_.adaptive) {
+        // The column's rows: where the grid's spacing is at most its own (without a camera: the
+        // fixed grid's columns only, every row).
+        s.vBottom = gridOn_ ? spacingEnd_[levelOf_[&s - lines_.data()]] : s.spacing >= cfg_.lowerSpacing ? height_ : 0;
+        s.vBottom = std::max(s.vBottom, s.vTop);
+      }
     } else {
       s.vTop = static_cast<int>(found ? std::min(clampRow(m0 + md * uc / w), bv) : h);
       s.vBottom = boundary;
@@ -180,11 +366,36 @@ void scanlineBlobs(const ScanlineSegmenter& seg, ClassIndex skipClass, std::vect
   const Run* runs = seg.runs();
   const auto& lines = seg.scanlines();
   for (int i = 0; i < nRuns; ++i) parent[i] = i;
+  const bool adaptive = seg.adaptiveActive();
   for (std::size_t k = 0; k + 1 < lines.size(); ++k) {
     const Scanline& a = lines[k];
     const Scanline& b = lines[k + 1];
-    if (a.level != b.level) continue;
+    if (a.level != b.level || (adaptive && a.level == 0)) continue;
     joinNeighbours(runs, a.firstRun, a.firstRun + a.runCount, b.firstRun, b.firstRun + b.runCount, skipClass, parent);
+  }
+  if (adaptive) {
+    // Lower level of the adaptive grid: in the rows of one spacing sp (one contiguous range, the bands
+    // being monotone), the neighbours of a column of that spacing or coarser are sp / minSpacing
+    // scanlines away.
+    const auto& bands = seg.bands();
+    const int rows = seg.config().bandRows, f = seg.config().minSpacing;
+    const int nb = static_cast<int>(bands.size()), height = lines.empty() ? 0 : seg.config().bandRows * nb;
+    int n0 = 0;
+    while (n0 < static_cast<int>(lines.size()) && lines[n0].level == 0) ++n0;
+    for (int b = 0; b < nb;) {
+      const int sp = bands[b].spacing;
+      int e = b;
+      while (e < nb && bands[e].spacing == sp) ++e;
+      const int r0 = b * rows, r1 = e == nb ? height : e * rows, m = sp / f;
+      for (int k = 0; k + m < n0; ++k) {
+        if (lines[k].spacing < sp) continue;
+        const Scanline& a = lines[k];
+        const Scanline& c = lines[k + m];
+        joinNeighboursIn(runs, a.firstRun, a.firstRun + a.runCount, c.firstRun, c.firstRun + c.runCount, skipClass,
+                         parent, r0, r1);
+      }
+      b = e;
+    }
   }
   for (const Scanline& s : lines)
     for (int i = s.firstRun; i < s.firstRun + s.runCount; ++i)

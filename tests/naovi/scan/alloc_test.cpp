@@ -40,6 +40,9 @@ TEST(ScanHotPath, AllocatesNothing) {
   lut.setBox(lut.findClass("orange"), 60, 220, 0, 80, 170, 255);
   const auto cls = lutClassifier(lut);
   ScanlineSegmenter seg(320, 240);
+  ScanlineConfig adaptiveCfg;
+  adaptiveCfg.adaptive = true;
+  ScanlineSegmenter grid(320, 240, adaptiveCfg);  // the camera-aware grid, computed every frame
   RunLengthSegmenter rle(320, 240);
   std::vector<std::uint8_t> classes(320 * 240);
   const long before = gAllocations.load();
@@ -47,6 +50,8 @@ TEST(ScanHotPath, AllocatesNothing) {
     const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, cls);
     seg.segment(r.image.view(), fb, cls);
     seg.makeBlobs(1);
+    grid.segment(r.image.view(), fb, cls, &r.camera);
+    grid.makeBlobs(1);
     classifyImage(r.image.view(), cls, classes.data());
     rle.segment(classes.data());
     rle.makeBlobs(1);
@@ -56,6 +61,8 @@ TEST(ScanHotPath, AllocatesNothing) {
   int orange = 0;
   for (int i = 0; i < seg.blobCount(); ++i) orange += seg.blobs()[i].cls == lut.findClass("orange");
   EXPECT_EQ(orange, 1);
+  EXPECT_TRUE(grid.adaptiveActive());
+  EXPECT_GT(grid.runCount(), 0);
 }
 
 }  // namespace

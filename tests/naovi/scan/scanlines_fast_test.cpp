@@ -110,7 +110,7 @@ TEST(ScanlineSegmenterFast, SameRunsAsTheReferenceWalk) {
     const ClassMapClassifier exact{r.truth.classes.data(), r.truth.width};
     const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact);
     ASSERT_EQ(fb.status, FieldBoundary::Status::Found);
-    for (const ScanlineConfig cfg :
+    for (const ScanlineConfig& cfg :
          {ScanlineConfig{4, 16, 1}, ScanlineConfig{4, 16, 2}, ScanlineConfig{8, 16, 3}, ScanlineConfig{1, 1, 1},
           ScanlineConfig{3, 7, 5}, ScanlineConfig{5, 9, 300}, ScanlineConfig{4, 16, 2, 24}, ScanlineConfig{8, 16, 3, 1},
           ScanlineConfig{6, 10, 4, 1000}}) {
@@ -167,7 +167,8 @@ TEST(ScanlineSegmenterFast, RefinedRunsHaveExactEdges) {
   for (const Rendered& r : scenes()) {
     const ClassMapClassifier exact{r.truth.classes.data(), r.truth.width};
     const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact);
-    for (const ScanlineConfig cfg : {ScanlineConfig{4, 16, 4}, ScanlineConfig{4, 16, 3, 12}, ScanlineConfig{8, 8, 7}}) {
+    for (const ScanlineConfig& cfg :
+         {ScanlineConfig{4, 16, 4}, ScanlineConfig{4, 16, 3, 12}, ScanlineConfig{8, 8, 7}}) {
       SCOPED_TRACE(::testing::Message() << cfg.step << "/" << cfg.fineRows);
       ScanlineSegmenter one(320, 240, ScanlineConfig{cfg.lowerSpacing, cfg.upperSpacing, 1});
       one.segment(r.image.view(), fb, exact);
