@@ -18,36 +18,13 @@
 namespace naovi::scan {
 namespace {
 
+using testing::boxLut;
 using testing::naoCamera;
 using testing::Rendered;
 using testing::renderFrame;
+using testing::toUyvy;
 
 constexpr ClassIndex kWhite = 2, kOrange = 3;  // the renderer's class order (green 1, white 2, orange 3)
-
-color::BitLut boxLut() {
-  color::BitLut lut;
-  lut.setBox(lut.findClass("green"), 40, 160, 80, 120, 65, 105);
-  lut.setBox(lut.findClass("white"), 150, 255, 100, 150, 100, 150);
-  lut.setBox(lut.findClass("orange"), 60, 220, 0, 80, 170, 255);
-  lut.setBox(lut.findClass("yellow"), 140, 255, 0, 130, 110, 180);
-  lut.setBox(lut.findClass("blue"), 40, 130, 170, 230, 70, 115);
-  return lut;
-}
-
-Image toUyvy(const Image& yuyv) {
-  Image out(yuyv.width(), yuyv.height(), PixelFormat::UYVY);
-  for (int v = 0; v < yuyv.height(); ++v) {
-    const std::uint8_t* a = yuyv.view().row(v);
-    std::uint8_t* b = out.row(v);
-    for (int i = 0; i < 2 * yuyv.width(); i += 4) {
-      b[i] = a[i + 1];
-      b[i + 1] = a[i];
-      b[i + 2] = a[i + 3];
-      b[i + 3] = a[i + 2];
-    }
-  }
-  return out;
-}
 
 // Poses: the six of ScanlineSegmenterFast.WhatACoarserStepLoses (0.5 m, pitch 0.12 to 0.27), a camera
 // pitched down a lot (0.45 m, 0.5 rad: the feet are in view) and a nearly level one (0.55 m, 0.05 rad).

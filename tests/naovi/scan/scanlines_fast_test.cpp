@@ -12,23 +12,11 @@
 namespace naovi::scan {
 namespace {
 
+using testing::boxLut;
 using testing::naoCamera;
 using testing::Rendered;
 using testing::renderFrame;
-
-// Boxes around the renderer's class colours; white and yellow overlap on purpose (masks with two bits,
-// resolved by the priority rule) so that two different keys give one class.
-color::BitLut boxLut() {
-  color::BitLut lut;
-  lut.setBox(lut.findClass("green"), 40, 160, 80, 120, 65, 105);
-  lut.setBox(lut.findClass("white"), 150, 255, 100, 150, 100, 150);
-  lut.setBox(lut.findClass("orange"), 60, 220, 0, 80, 170, 255);
-  lut.setBox(lut.findClass("yellow"), 140, 255, 0, 130, 110, 180);
-  lut.setBox(lut.findClass("blue"), 40, 130, 170, 230, 70, 115);
-  lut.setBox(lut.findClass("red"), 40, 130, 90, 120, 190, 240);
-  lut.setBox(lut.findClass("robotblue"), 30, 100, 160, 200, 95, 125);
-  return lut;
-}
+using testing::toUyvy;
 
 color::CubeLut cubeOf(const color::BitLut& bits) {
   color::CubeLut cube;
@@ -39,21 +27,6 @@ color::CubeLut cubeOf(const color::BitLut& bits) {
                  bits.classIndex(static_cast<std::uint8_t>(4 * y + 2), static_cast<std::uint8_t>(4 * u + 2),
                                  static_cast<std::uint8_t>(4 * v + 2)));
   return cube;
-}
-
-Image toUyvy(const Image& yuyv) {
-  Image out(yuyv.width(), yuyv.height(), PixelFormat::UYVY);
-  for (int v = 0; v < yuyv.height(); ++v) {
-    const std::uint8_t* a = yuyv.view().row(v);
-    std::uint8_t* b = out.row(v);
-    for (int i = 0; i < 2 * yuyv.width(); i += 4) {
-      b[i] = a[i + 1];
-      b[i + 1] = a[i];
-      b[i + 2] = a[i + 3];
-      b[i + 3] = a[i + 2];
-    }
-  }
-  return out;
 }
 
 std::vector<Rendered> scenes() {
