@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 
 namespace naokit::cli {
 
@@ -22,6 +23,11 @@ bool registerCommand(const Command& c) {
   return true;
 }
 const std::vector<Command>& commands() { return table(); }
+
+std::string optionValue(int argc, char** argv, int& i) {
+  if (i + 1 >= argc) throw std::invalid_argument(std::string(argv[i]) + " needs a value");
+  return argv[++i];
+}
 
 int runMain(const char* tool, int argc, char** argv) {
   if (argc < 2) return usage(tool, stderr);

@@ -3,6 +3,7 @@
 // nothing else.
 #pragma once
 
+#include <string>
 #include <vector>
 
 namespace naokit::cli {
@@ -19,6 +20,10 @@ const std::vector<Command>& commands();
 
 // The whole main(): dispatches argv[1] to its command; `--help` lists them.
 int runMain(const char* tool, int argc, char** argv);
+
+// The value after option argv[i] (advancing i to it); std::invalid_argument "OPTION needs a value"
+// when argv[i] is the last argument.
+std::string optionValue(int argc, char** argv, int& i);
 
 }  // namespace naokit::cli
 

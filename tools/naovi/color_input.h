@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.h"
 #include "naovi/camera/replay.h"
 #include "naovi/image.h"
 
@@ -27,10 +28,7 @@ struct InputOptions {
 // Parses --format/--width/--height at argv[i]; returns true (and advances i) if it was one of them.
 inline bool parseInputOption(int argc, char** argv, int& i, InputOptions& o) {
   const std::string a = argv[i];
-  auto value = [&]() -> std::string {
-    if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-    return argv[++i];
-  };
+  auto value = [&] { return naokit::cli::optionValue(argc, argv, i); };
   auto number = [&](const std::string& s) {
     char* end = nullptr;
     const long v = std::strtol(s.c_str(), &end, 10);

@@ -114,10 +114,7 @@ int run(int argc, char** argv) {
     double margin = 0.25, aspect = 2.0;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
+      auto value = [&] { return naokit::cli::optionValue(argc, argv, i); };
       if (a == "--help") return usage(stdout);
       if (a == "--detections")
         detPath = value();

@@ -43,10 +43,7 @@ int calibrateCmd(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (naovi_tool::parseInputOption(argc, argv, i, io)) continue;
-    auto need = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
+    auto need = [&] { return naokit::cli::optionValue(argc, argv, i); };
     if (a == "--input") {
       while (i + 1 < argc && std::strncmp(argv[i + 1], "--", 2) != 0) inputs.push_back(argv[++i]);
     } else if (a == "--out") {
