@@ -24,24 +24,10 @@ void unite(std::vector<int>& parent, int a, int b) {
 }
 
 // Joins overlapping runs of equal class of two neighbouring lines [a0, a1) and [b0, b1) (each sorted by
-// start, runs touching end to end).
-void joinNeighbours(const Run* runs, int a0, int a1, int b0, int b1, ClassIndex skip, std::vector<int>& parent) {
-  int i = a0, j = b0;
-  while (i < a1 && j < b1) {
-    const Run& a = runs[i];
-    const Run& b = runs[j];
-    if (a.start < b.end && b.start < a.end && a.cls == b.cls && a.cls != 0 && a.cls != skip) unite(parent, i, j);
-    if (a.end < b.end)
-      ++i;
-    else
-      ++j;
-  }
-}
-
-// The same restricted to rows [r0, r1): two runs are joined when they overlap within those rows (the
-// adaptive grid's columns are neighbours only in the rows of one spacing).
-void joinNeighboursIn(const Run* runs, int a0, int a1, int b0, int b1, ClassIndex skip, std::vector<int>& parent,
-                      int r0, int r1) {
+// start, runs touching end to end), where they overlap within rows [r0, r1): the adaptive grid's
+// columns are neighbours only in the rows of one spacing; by default everywhere.
+void joinNeighbours(const Run* runs, int a0, int a1, int b0, int b1, ClassIndex skip, std::vector<int>& parent,
+                    int r0 = std::numeric_limits<int>::min(), int r1 = std::numeric_limits<int>::max()) {
   int i = a0, j = b0;
   while (i < a1 && j < b1) {
     const Run& a = runs[i];
@@ -391,8 +377,8 @@ void scanlineBlobs(const ScanlineSegmenter& seg, ClassIndex skipClass, std::vect
         if (lines[k].spacing < sp) continue;
         const Scanline& a = lines[k];
         const Scanline& c = lines[k + m];
-        joinNeighboursIn(runs, a.firstRun, a.firstRun + a.runCount, c.firstRun, c.firstRun + c.runCount, skipClass,
-                         parent, r0, r1);
+        joinNeighbours(runs, a.firstRun, a.firstRun + a.runCount, c.firstRun, c.firstRun + c.runCount, skipClass,
+                       parent, r0, r1);
       }
       b = e;
     }
