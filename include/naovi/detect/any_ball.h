@@ -18,6 +18,12 @@
 //      the ball and legs on the field only push the observed rows down, a field-coloured band on a
 //      wall cannot outweigh the field under it). Without: the first `minGreenRun` green pixels from
 //      the top, then the upper envelope over `boundarySmooth` columns;
+//   2b. (no LUT, `localFieldColour`) the field colour near each pixel: per 32 x 32 cell the chroma sums
+//      of the field pixels below the boundary, the local mean that of the 3 x 3 cells around (trimmed
+//      once to the pixels within the local radius), the local radius greenSigmas times the pooled
+//      within-cell RMS chroma spread (at least `localChromaRadius`); a field pixel beyond it from its
+//      neighbourhood's mean is not field (the carpet's chroma drifts over the frame, so the global
+//      radius is wide, and a ball's white in shade lies inside it but not near its own carpet);
 //   3. "not field colour on the field", opened with a small disc (radius `openRadius`, OpenCV imgproc
 //      morphology) to drop single-pixel noise; enclosed field-coloured holes of at most a quarter of
 //      the largest ball's area are filled (the modern ball's black patches and its shaded side);
@@ -75,6 +81,8 @@ struct AnyBallConfig {
   int minGreenRun = 4;               // pixels (working grid)
   int boundarySmooth = 9;            // columns of the upper envelope (odd)
   bool hullBoundary = true;          // boundary: hull of the per-column best splits (step 2), else envelope
+  bool localFieldColour = true;      // step 2b: field chroma also near its neighbourhood's (no LUT)
+  double localChromaRadius = 4;      // U, V code values: the smallest local field-colour radius
   int openRadius = 1;                // pixels (working grid): noise opening
   double minRadius = 2;              // pixels (working grid): smallest ball disc
   double scaleOpen = 0.6;            // per-candidate opening radius over the candidate's radius

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -68,6 +69,106 @@ void fieldBoundaryHull(const cv::Mat& green, std::vector<int>& split, std::vecto
       out[c] = static_cast<int>(std::floor(split[a] + static_cast<double>(split[b] - split[a]) * (c - a) / (b - a)));
   }
 }
+// The field colour near each pixel (step 2b): the carpet's chroma varies over the frame (lighting,
+// vignetting, the carpet's own wear), so the global field colour needs a radius that spans the whole
+// frame's chroma spread, and a ball's white in shade, which has nearly the field's chroma, falls inside
+// it. Near any point the carpet's chroma spread is much smaller. Per 32 x 32 cell: the chroma sums of
+// its field pixels below the boundary (every second row and column); the local mean is that of the
+// 3 x 3 cells around (96 x 96 px: a ball of radius 30 px covers a third of it), then once more over
+// the pixels within the local radius of the first mean (trimmed, so that a shaded ball's pixels pull
+// it less); the local radius is greenSigmas times
+// the pooled within-cell RMS spread, at least `minRadius`. A field pixel whose chroma lies beyond it
+// from its neighbourhood's mean is not field. Pixels above the boundary and cells with few field
+// pixels around keep the global class. sums and local are scratch.
+void refineFieldLocally(const cv::Mat& u, const cv::Mat& v, cv::Mat& green, const std::vector<int>& top, double sigmas,
+                        double minRadius, std::vector<std::int64_t>& sums, std::vector<int>& local) {
+  constexpr int kCell = 32, kStep = 2;  // the statistics from every second row and column
+  const int W = green.cols, H = green.rows, CW = (W + kCell - 1) / kCell, CH = (H + kCell - 1) / kCell;
+  const std::size_t NC = static_cast<std::size_t>(CW) * CH;
+  // sums: per cell n, U, V, UU, VV (integers: exact, and cheap on the Geode); local: per cell the
+  // local mean U, V (rounded) and whether it has enough field pixels around.
+  sums.assign(5 * NC, 0);
+  local.assign(3 * NC, 0);
+  auto accumulate = [&](bool trimmed, int r2) {
+    std::fill(sums.begin(), sums.end(), 0);
+    for (int r = 0; r < H; r += kStep) {
+      const std::uint8_t* pg = green.ptr<std::uint8_t>(r);
+      const std::uint8_t* pu = u.ptr<std::uint8_t>(r);
+      const std::uint8_t* pv = v.ptr<std::uint8_t>(r);
+      const std::size_t row = static_cast<std::size_t>(r / kCell) * CW;
+      for (int x0 = 0, cx = 0; x0 < W; x0 += kCell, ++cx) {
+        const std::size_t i = row + static_cast<std::size_t>(cx);
+        const int* l = &local[3 * i];
+        const bool trim = trimmed && l[2];
+        std::int64_t n = 0, su = 0, sv = 0, suu = 0, svv = 0;
+        for (int c = x0, x1 = std::min(W, x0 + kCell); c < x1; c += kStep) {
+          if (!pg[c] || r < top[static_cast<std::size_t>(c)]) continue;
+          const int a = pu[c], b = pv[c];
+          if (trim) {
+            const int du = a - l[0], dv = b - l[1];
+            if (du * du + dv * dv > r2) continue;
+          }
+          ++n;
+          su += a;
+          sv += b;
+          suu += a * a;
+          svv += b * b;
+        }
+        std::int64_t* s = &sums[5 * i];
+        s[0] += n;
+        s[1] += su;
+        s[2] += sv;
+        s[3] += suu;
+        s[4] += svv;
+      }
+    }
+    for (int cy = 0; cy < CH; ++cy)
+      for (int cx = 0; cx < CW; ++cx) {
+        std::int64_t n = 0, su = 0, sv = 0;
+        for (int y = std::max(0, cy - 1); y <= std::min(CH - 1, cy + 1); ++y)
+          for (int x = std::max(0, cx - 1); x <= std::min(CW - 1, cx + 1); ++x) {
+            const std::int64_t* s = &sums[5 * (static_cast<std::size_t>(y) * CW + x)];
+            n += s[0];
+            su += s[1];
+            sv += s[2];
+          }
+        int* l = &local[3 * (static_cast<std::size_t>(cy) * CW + cx)];
+        l[2] = n >= kCell * kCell / (4 * kStep * kStep);  // a quarter of a cell's samples among the nine
+        l[0] = l[2] ? static_cast<int>((su + n / 2) / n) : 0;
+        l[1] = l[2] ? static_cast<int>((sv + n / 2) / n) : 0;
+      }
+  };
+  accumulate(false, 0);
+  // Pooled within-cell spread (RMS chroma distance from the cell's own mean).
+  double n = 0, ss = 0;
+  for (std::size_t i = 0; i < NC; ++i) {
+    const std::int64_t* s = &sums[5 * i];
+    if (s[0] < 2) continue;
+    const double m = static_cast<double>(s[0]);
+    n += m;
+    ss += static_cast<double>(s[3]) - static_cast<double>(s[1]) * s[1] / m + static_cast<double>(s[4]) -
+          static_cast<double>(s[2]) * s[2] / m;
+  }
+  if (n < 1) return;
+  const double radius = std::max(minRadius, sigmas * std::sqrt(std::max(0.0, ss / n)));
+  const int r2 = static_cast<int>(std::floor(radius * radius));
+  accumulate(true, r2);
+  for (int r = 0; r < H; ++r) {
+    std::uint8_t* pg = green.ptr<std::uint8_t>(r);
+    const std::uint8_t* pu = u.ptr<std::uint8_t>(r);
+    const std::uint8_t* pv = v.ptr<std::uint8_t>(r);
+    const std::size_t row = static_cast<std::size_t>(r / kCell) * CW;
+    for (int x0 = 0, cx = 0; x0 < W; x0 += kCell, ++cx) {
+      const int* l = &local[3 * (row + static_cast<std::size_t>(cx))];
+      if (!l[2]) continue;
+      for (int c = x0, x1 = std::min(W, x0 + kCell); c < x1; ++c) {
+        if (!pg[c] || r < top[static_cast<std::size_t>(c)]) continue;
+        const int du = pu[c] - l[0], dv = pv[c] - l[1];
+        if (du * du + dv * dv > r2) pg[c] = 0;
+      }
+    }
+  }
+}
 }  // namespace
 
 struct AnyBallDetector::Work {
@@ -81,6 +182,8 @@ struct AnyBallDetector::Work {
   std::vector<Peak> peaks;
   std::vector<std::vector<cv::Point>> contours;
   std::vector<int> hist;
+  std::vector<std::int64_t> localSums;
+  std::vector<int> localMean;
   anyball::PatchScratch patch;
   std::vector<anyball::PatchBall> patchBalls;
 };
@@ -124,12 +227,15 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     std::uint8_t* py = w.y.ptr<std::uint8_t>(r);
     std::uint8_t* pu = w.u.ptr<std::uint8_t>(r);
     std::uint8_t* pv = w.v.ptr<std::uint8_t>(r);
-    const int v = r * sv + sv / 2;
+    // The same samples as img.y / cb / cr, with the row and the byte order resolved once a row.
+    const std::uint8_t* src = img.row(r * sv + sv / 2);
+    const bool yuyv = img.format == PixelFormat::YUYV;
+    const int oy = yuyv ? 0 : 1, ou = yuyv ? 1 : 0, ov = yuyv ? 3 : 2;
     for (int c = 0; c < W; ++c) {
       const int u = c * su + su / 2;
-      py[c] = img.y(u, v);
-      pu[c] = img.cb(u, v);
-      pv[c] = img.cr(u, v);
+      py[c] = src[2 * u + oy];
+      pu[c] = src[4 * (u / 2) + ou];
+      pv[c] = src[4 * (u / 2) + ov];
     }
   }
   // 1. Field colour.
@@ -268,6 +374,10 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       w.envelope[c] = m;
     }
   }
+  // 2b. The field colour near each pixel (no LUT: the frame's own calibration).
+  if (!fromLut && cfg_.localFieldColour)
+    refineFieldLocally(w.u, w.v, w.green, w.envelope, cfg_.greenSigmas, cfg_.localChromaRadius, w.localSums,
+                       w.localMean);
   // 3. Not field colour on the field, without single-pixel noise.
   w.cand.create(H, W, CV_8U);
   for (int r = 0; r < H; ++r) {
@@ -279,18 +389,24 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
   // Holes: field-coloured regions enclosed by the mask (not touching the image border, at most a
   // quarter of the largest ball's area: a patch of the ball) join it. The modern ball's black patches, and its shading,
   // may take the field's colour class; a ball is one region with its patches.
-  cv::bitwise_not(w.cand, w.tmp);
-  {
+  // Only the rows from the highest boundary point down are labelled: the rows above it are all field
+  // or above the field (not in the mask), so a component reaching the first labelled row joins the
+  // image border there, exactly as in the whole frame.
+  int top = H;
+  for (int e : w.envelope) top = std::min(top, std::max(0, e));
+  if (top < H) {
+    const int HS = H - top;
+    cv::bitwise_not(w.cand.rowRange(top, H), w.tmp);
     const int nh = cv::connectedComponentsWithStats(w.tmp, w.labels, w.stats, w.centroids, 4, CV_32S);
     std::vector<std::uint8_t> fill(static_cast<std::size_t>(nh), 0);
     for (int k = 1; k < nh; ++k) {
       const int x = w.stats.at<int>(k, cv::CC_STAT_LEFT), y = w.stats.at<int>(k, cv::CC_STAT_TOP);
       const int bw = w.stats.at<int>(k, cv::CC_STAT_WIDTH), bh = w.stats.at<int>(k, cv::CC_STAT_HEIGHT);
-      fill[k] = x > 0 && y > 0 && x + bw < W && y + bh < H &&
+      fill[k] = x > 0 && y > 0 && x + bw < W && y + bh < HS &&
                 w.stats.at<int>(k, cv::CC_STAT_AREA) <= 0.25 * cfg_.maxAreaFraction * W * H;
     }
-    for (int r = 0; r < H; ++r) {
-      std::uint8_t* pc = w.cand.ptr<std::uint8_t>(r);
+    for (int r = 0; r < HS; ++r) {
+      std::uint8_t* pc = w.cand.ptr<std::uint8_t>(r + top);
       const int* pl = w.labels.ptr<int>(r);
       for (int c = 0; c < W; ++c)
         if (fill[static_cast<std::size_t>(pl[c])]) pc[c] = 255;

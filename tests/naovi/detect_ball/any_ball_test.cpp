@@ -70,21 +70,21 @@ TEST(AnyBall, ModernBlackAndWhiteBall) {
   const auto s = modernScores();
   EXPECT_EQ(s[2].tp + s[2].fn, 42);
   // The target is recall 0.7 and precision 0.8; this version reaches the precision but NOT the
-  // recall (measured on all 36: recall 0.571, precision 0.889, 24 of 42 found, 3 false; development
-  // half 0.667 / 1.000, held-out half 0.476 / 0.769; docs/detection.md). The version before (no
-  // ring grouping of the patches, no half score for a region without a black patch) measured 0.548 /
-  // 0.852 (23 found, 4 false), the ones before 0.524 / 0.815 and 0.31 / 0.72. The bounds below guard
-  // the measured level against regressions (recall above the version before's 23 of 42). One label
-  // file (eliza_kickoff_not_facing_natural_light_242_upper) has three robots as class 0 and its ball
-  // as class 1: those three "balls" cannot be found. Scored with one percept per frame (the best ball);
-  // scoring every accepted ball (balls()) measured recall 0.595, precision 0.735 (25 found, 9 false).
-  EXPECT_GE(s[2].recall(), 0.56);
+  // recall (measured on all 36: recall 0.619, precision 0.867, 26 of 42 found, 4 false; development
+  // half 0.714 / 0.938, held-out half 0.524 / 0.786; docs/detection.md). The version before (no local
+  // field colour, step 2b) measured 0.571 / 0.889 (24 found, 3 false), the ones before 0.548 / 0.852,
+  // 0.524 / 0.815 and 0.31 / 0.72. The bounds below guard the measured level against regressions
+  // (recall above the version before's 24 of 42). One label file
+  // (eliza_kickoff_not_facing_natural_light_242_upper) has three robots as class 0 and its ball as
+  // class 1: those three "balls" cannot be found. Scored with one percept per frame (the best ball);
+  // scoring every accepted ball (balls()) measured recall 0.619, precision 0.619 (26 found, 16 false).
+  EXPECT_GE(s[2].recall(), 0.59);
   EXPECT_GE(s[2].precision(), 0.8);
   EXPECT_GE(s[1].recall(), 0.35) << "held-out half";
 }
 
-// The target: NOT MET (measured recall 0.571, precision 0.889 on all 36; development half
-// 0.667 / 1.000, held-out half 0.476 / 0.769), so disabled; run with --gtest_also_run_disabled_tests.
+// The target: NOT MET (measured recall 0.619, precision 0.867 on all 36; development half
+// 0.714 / 0.938, held-out half 0.524 / 0.786), so disabled; run with --gtest_also_run_disabled_tests.
 TEST(AnyBall, DISABLED_ModernRecallAtLeast70PercentPrecisionAtLeast80Percent) {
   const auto s = modernScores();
   EXPECT_GE(s[2].recall(), 0.7);
@@ -312,6 +312,50 @@ TEST(AnyBall, FieldBoundaryIgnoresABannerAboveTheFieldAndARobotOnIt) {
   bool onWall = false;
   for (const auto& c : old.candidates()) onWall = onWall || (c.v > 140 && c.v < 180);
   EXPECT_TRUE(onWall) << "the first-field-run boundary was expected to start at the banner";
+}
+
+// A carpet whose chroma drifts across the frame (U from 95 to 125, as lighting and wear shift it), and a
+// ball in shade: its luma within the carpet's range, its chroma 14 code values more red than the carpet
+// right around it, so inside the global field colour (radius 3 global spreads, about 26) but far outside
+// the local one (3 within-cell spreads, about 7): only the field colour near each pixel (step 2b) sees it.
+Image driftingCarpetFrame() {
+  Image img(320, 240);
+  std::uint32_t seed = 4242;
+  auto noise = [&seed](int half) {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<int>((seed >> 24) % (2 * half + 1)) - half;
+  };
+  for (int v = 0; v < 240; ++v) {
+    std::uint8_t* row = img.row(v);
+    for (int u = 0; u < 320; u += 2) {
+      const bool ball = std::hypot(u + 0.5 - 160, v - 150.0) < 14;
+      const int cb = 95 + 30 * u / 320 + noise(3), cr = 110 + noise(3) + (ball ? 14 : 0);
+      for (int k = 0; k < 2; ++k)
+        row[2 * (u + k)] = static_cast<std::uint8_t>((ball ? 118 : 100) + noise(ball ? 3 : 10));
+      row[2 * u + 1] = static_cast<std::uint8_t>(cb);
+      row[2 * u + 3] = static_cast<std::uint8_t>(cr);
+    }
+  }
+  return img;
+}
+
+TEST(AnyBall, AShadedBallIsNotFieldColourNearItsOwnCarpet) {
+  const Image img = driftingCarpetFrame();
+  AnyBallConfig cfg;
+  {
+    AnyBallDetector det(cfg);
+    Percepts p;
+    ASSERT_TRUE(det.detect(img.view(), nullptr, p)) << (det.status() ? det.status() : "");
+    EXPECT_NEAR(p.ball->u, 160, 0.2 * 14);
+    EXPECT_NEAR(p.ball->v, 150, 0.2 * 14);
+    EXPECT_NEAR(p.ball->radius, 14, 0.25 * 14);
+  }
+  cfg.localFieldColour = false;
+  AnyBallDetector global(cfg);
+  Percepts q;
+  global.detect(img.view(), nullptr, q);
+  EXPECT_FALSE(q.ball && std::hypot(q.ball->u - 160, q.ball->v - 150) < 14)
+      << "the global field colour was expected to take the shaded ball for carpet";
 }
 
 TEST(AnyBall, NoFieldNoBall) {
