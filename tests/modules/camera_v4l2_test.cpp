@@ -102,13 +102,6 @@ bool isPattern(const naovi::ImageView& v, std::uint32_t seq) {
   return true;
 }
 
-naokit::Broker::Options quiet() {
-  naokit::Broker::Options o;
-  o.report = [](const std::string&) {};
-  o.controlSocket = false;
-  return o;
-}
-
 // A fake device at a path of its own, installed for the module, removed at the end.
 struct Rig {
   FakeV4l2 dev;
@@ -158,7 +151,7 @@ TEST(CameraModuleV4l2, FramesAreWrittenByTheDriverIntoTheBlackboardBufferAReader
   naokit::Broker b(naokit::parseConfig(rig.config("param.width = 320\nparam.height = 240\nparam.buffers = 4\n"
                                                   "param.control.Exposure = 200\nparam.control.Gain = 40\n"),
                                        "cam.conf"),
-                   quiet());
+                   modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();
@@ -257,7 +250,8 @@ TEST(CameraModuleV4l2, FramesAreWrittenByTheDriverIntoTheBlackboardBufferAReader
 
 TEST(CameraModuleV4l2, NaoV3SwitchesCamerasWithStreamingStopped) {
   Rig rig("v3");
-  naokit::Broker b(naokit::parseConfig(rig.config("param.nao = v3\nparam.camera = top\n"), "v3.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(rig.config("param.nao = v3\nparam.camera = top\n"), "v3.conf"),
+                   modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();
@@ -305,7 +299,7 @@ TEST(CameraModuleV4l2, NaoV3SwitchesCamerasWithStreamingStopped) {
 TEST(CameraModuleV4l2, DriversWithoutUserPointersFallBackToMmapAndOneCopy) {
   Rig rig("mmap");
   rig.dev.userptrSupported = false;
-  naokit::Broker b(naokit::parseConfig(rig.config("param.buffers = 3\n"), "mmap.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(rig.config("param.buffers = 3\n"), "mmap.conf"), modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();
@@ -330,7 +324,8 @@ TEST(CameraModuleV4l2, DriversWithoutUserPointersFallBackToMmapAndOneCopy) {
 
 TEST(CameraModuleV4l2, TooFewBlackboardBuffersIsAClearError) {
   Rig rig("few");
-  naokit::Broker b(naokit::parseConfig(rig.config("param.blackboard_buffers = 5\n"), "few.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(rig.config("param.blackboard_buffers = 5\n"), "few.conf"),
+                   modtest::quietBroker());
   b.load();
   try {
     b.start();

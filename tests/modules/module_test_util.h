@@ -1,5 +1,5 @@
 // Helpers shared by the module tests that run a broker: unique instance names, polling with a
-// deadline, reading an int key that may not have been written yet.
+// deadline, reading an int key that may not have been written yet, broker options without output.
 #pragma once
 
 #include <unistd.h>
@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "naokit/broker/broker.h"
 #include "naokit/memory/memory.h"
 
 namespace modtest {
@@ -33,6 +34,14 @@ inline std::int32_t getInt(naokit::Memory& m, const std::string& key) {
   auto i = m.info(key);
   if (!i || i->sequence == 0) return -1;
   return m.getData(key).asInt();
+}
+
+// A broker that reports nothing and opens no control socket.
+inline naokit::Broker::Options quietBroker() {
+  naokit::Broker::Options o;
+  o.report = [](const std::string&) {};
+  o.controlSocket = false;
+  return o;
 }
 
 }  // namespace modtest

@@ -45,13 +45,6 @@ std::string instance(const std::string& tag) { return "mt-" + modtest::uniq(tag)
 using modtest::eventually;
 using modtest::getInt;
 
-naokit::Broker::Options quiet() {
-  naokit::Broker::Options o;
-  o.report = [](const std::string&) {};
-  o.controlSocket = false;
-  return o;
-}
-
 // A frame whose bytes depend on its index (so that a mixed-up frame is caught).
 naovi::Image testFrame(int w, int h, int index) {
   naovi::Image im(w, h);
@@ -203,7 +196,7 @@ TEST(RecordReplay, RoundTripThroughTheBrokerIsExact) {
                            out +
                            "\nparam.cameras = top\nparam.sensors = all\nparam.keys = Behaviour/State, Test/Vector\n"
                            "param.fsync = never\n";
-  naokit::Broker b(naokit::parseConfig(conf, "rt.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(conf, "rt.conf"), modtest::quietBroker());
   b.load();
   // The recorder reads what the player writes: ordered after it on their shared thread.
   EXPECT_EQ(b.threadOrder("replay"), (std::vector<std::string>{"player", "rec"}));
@@ -422,7 +415,7 @@ TEST(Player, StepAndSeekThroughTheBroker) {
                            "\ncontrol_socket = false\n[thread replay]\nperiod_ms = 2\n"
                            "[module player]\nlibrary = " PLAYER_MODULE "\nthread = replay\nparam.file = " +
                            p + "\nparam.mode = stepped\n";
-  naokit::Broker b(naokit::parseConfig(conf, "step.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(conf, "step.conf"), modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();
@@ -489,7 +482,7 @@ TEST(Player, CutLogDeliversEverythingBeforeTheDamage) {
                            "\ncontrol_socket = false\n[thread replay]\nperiod_ms = 1\n"
                            "[module player]\nlibrary = " PLAYER_MODULE "\nthread = replay\nparam.file = " +
                            cut + "\nparam.mode = fast\nparam.frames_per_cycle = 4\nparam.stop_at_end = true\n";
-  naokit::Broker b(naokit::parseConfig(conf, "cut.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(conf, "cut.conf"), modtest::quietBroker());
   b.load();
   b.start();
   ASSERT_TRUE(b.waitForStop(60.0));
@@ -553,7 +546,7 @@ TEST(NaoViModule, OutputOnRenderedFramesEqualsTheLibrary) {
                            lutPath +
                            "\nparam.camera = top\nparam.pose_source = fixed\nparam.camera_height = 0.5\n"
                            "param.camera_pitch = 0.25\n";
-  naokit::Broker b(naokit::parseConfig(conf, "naovi.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(conf, "naovi.conf"), modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();
@@ -633,7 +626,7 @@ TEST(CameraModule, ReplayPublishesFramesAndRaisesNewFrame) {
                            "\nparam.mode = stepped\nparam.camera = top\n"
                            "[module naovi]\nlibrary = " NAOVI_MODULE "\nthread = vision\nparam.lut = " +
                            lutPath + "\nparam.camera = top\nparam.pose_source = fixed\n";
-  naokit::Broker b(naokit::parseConfig(conf, "cam.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(conf, "cam.conf"), modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();
@@ -672,7 +665,7 @@ TEST(NaoViModule, BHuman2009LogWithRecordedCameraMatrices) {
                            "\nparam.mode = stepped\n"
                            "[module naovi]\nlibrary = " NAOVI_MODULE "\nthread = vision\nparam.lut = " +
                            lutPath + "\nparam.camera = bottom\n";
-  naokit::Broker b(naokit::parseConfig(conf, "bh.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(conf, "bh.conf"), modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();

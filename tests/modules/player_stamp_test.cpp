@@ -31,13 +31,6 @@ using modtest::eventually;
 using modtest::getInt;
 using modtest::uniq;
 
-naokit::Broker::Options quiet() {
-  naokit::Broker::Options o;
-  o.report = [](const std::string&) {};
-  o.controlSocket = false;
-  return o;
-}
-
 constexpr int kFrames = 5;
 // Irregular times, far from the monotonic clock of the run (a write-time stamp cannot match them).
 std::int64_t frameTime(int f) { return 2'000'000 + std::int64_t{f} * 40'017 + std::int64_t{f} * f * 13; }
@@ -115,7 +108,7 @@ TEST(PlayerStamps, EveryKeyCarriesItsRecordedTime) {
                            "\ncontrol_socket = false\n[thread replay]\nperiod_ms = 2\n"
                            "[module player]\nlibrary = " PLAYER_MODULE "\nthread = replay\nparam.file = " +
                            path + "\nparam.mode = stepped\n";
-  naokit::Broker b(naokit::parseConfig(conf, "ps.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(conf, "ps.conf"), modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();
@@ -153,7 +146,7 @@ TEST(PlayerStamps, BHuman2009CameraMatricesCarryTheirFramesTime) {
                            "\ncontrol_socket = false\n[thread replay]\nperiod_ms = 2\n"
                            "[module player]\nlibrary = " PLAYER_MODULE "\nthread = replay\nparam.file = " +
                            log + "\nparam.mode = stepped\n";
-  naokit::Broker b(naokit::parseConfig(conf, "psb.conf"), quiet());
+  naokit::Broker b(naokit::parseConfig(conf, "psb.conf"), modtest::quietBroker());
   b.load();
   b.start();
   auto& m = b.memory();

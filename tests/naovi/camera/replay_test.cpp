@@ -17,18 +17,10 @@
 #include "test_util.h"
 
 namespace cam = naovi::camera;
+using camtest::cameraErrorOf;
 using camtest::dataPath;
 
 namespace {
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const cam::CameraError& e) {
-    return e.what();
-  }
-  return "(no CameraError)";
-}
 
 bool viewEquals(const naovi::ImageView& v, const std::uint8_t* bytes, std::size_t n) {
   if (static_cast<std::size_t>(2 * v.width) * static_cast<std::size_t>(v.height) != n) return false;
@@ -242,7 +234,7 @@ TEST(Replay, DamagedRawFilesDeliverTheIntactFramesAndNameTheOffset) {
     const auto real = camtest::readBytes(dataPath("modern/utaustinvilla_v6_raw/sample_images/bottom_0016.yuv"));
     const std::string path = tmp.file("bottom_cut.yuv");
     camtest::writeBytes(path, real.data(), 36 + 1000);
-    const std::string msg = messageOf([&] { cam::openFrameSource(path); });
+    const std::string msg = cameraErrorOf([&] { cam::openFrameSource(path); });
     EXPECT_NE(msg.find(path), std::string::npos) << msg;
     EXPECT_NE(msg.find("no intact frame"), std::string::npos) << msg;
     EXPECT_NE(msg.find("at byte 36"), std::string::npos) << msg;
@@ -250,11 +242,11 @@ TEST(Replay, DamagedRawFilesDeliverTheIntactFramesAndNameTheOffset) {
   {  // a raw file whose size fits no frame size, and an odd width
     const std::string path = tmp.file("odd.yuv");
     camtest::writeBytes(path, pattern(1000, 3));
-    EXPECT_NE(messageOf([&] { cam::openFrameSource(path); }).find("no frame size given"), std::string::npos);
+    EXPECT_NE(cameraErrorOf([&] { cam::openFrameSource(path); }).find("no frame size given"), std::string::npos);
     cam::ReplayOptions o;
     o.rawWidth = 15;
     o.rawHeight = 2;
-    EXPECT_NE(messageOf([&] { cam::openFrameSource(path, o); }).find("is not valid"), std::string::npos);
+    EXPECT_NE(cameraErrorOf([&] { cam::openFrameSource(path, o); }).find("is not valid"), std::string::npos);
   }
 }
 
@@ -263,15 +255,15 @@ TEST(Replay, UnknownFormatsAndMissingFilesAreClearErrors) {
   const std::string path = tmp.file("notes.txt");
   const std::string text = "just some text, not a frame";
   camtest::writeBytes(path, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
-  std::string msg = messageOf([&] { cam::openFrameSource(path); });
+  std::string msg = cameraErrorOf([&] { cam::openFrameSource(path); });
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("unknown input format"), std::string::npos) << msg;
-  msg = messageOf([&] { cam::openFrameSource(tmp.file("missing.png")); });
+  msg = cameraErrorOf([&] { cam::openFrameSource(tmp.file("missing.png")); });
   EXPECT_NE(msg.find("missing.png: cannot open"), std::string::npos) << msg;
   cam::ReplayOptions o;
   o.format = "nosuchformat";
-  EXPECT_NE(messageOf([&] { cam::openFrameSource(path, o); }).find("unknown replay format"), std::string::npos);
-  EXPECT_NE(messageOf([&] { cam::openFrameSource(tmp.path()); }).find("no intact frame"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { cam::openFrameSource(path, o); }).find("unknown replay format"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { cam::openFrameSource(tmp.path()); }).find("no intact frame"), std::string::npos);
 }
 
 TEST(Replay, PngFilesAreConvertedAsTheCameraDeliversThem) {
@@ -396,7 +388,7 @@ TEST(Replay, MixedDirectorySkipsWhatIsNotAFrame) {
   EXPECT_NE(issues[1].message.find("d.png"), std::string::npos) << issues[1].message;
   EXPECT_NE(issues[1].message.find("frame skipped"), std::string::npos) << issues[1].message;
   // Opening the damaged PNG on its own fails at once, naming it.
-  EXPECT_NE(messageOf([&] { cam::openFrameSource(tmp.file("d.png")); }).find("d.png"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { cam::openFrameSource(tmp.file("d.png")); }).find("d.png"), std::string::npos);
 }
 
 namespace {
@@ -510,7 +502,7 @@ TEST(Replay, BuffersControlsAndCameraSelection) {
   // Views of the mapped file stay valid while held: frame 0 still shows frame 0's bytes.
   const auto bytes = camtest::readBytes(tmp.file("ten.yuyv"));
   EXPECT_TRUE(viewEquals(f[0].image, bytes.data(), 38400));
-  EXPECT_NE(messageOf([&] { camera->waitFrame(f[4], 0); }).find("all 4 buffers are held"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { camera->waitFrame(f[4], 0); }).find("all 4 buffers are held"), std::string::npos);
   EXPECT_THROW(camera->waitFrame(f[0], 0), cam::CameraError);  // still holds a buffer
   cam::Frame copy = f[1];
   camera->release(f[1]);
@@ -581,5 +573,5 @@ TEST(Replay, RegisteredFormatsAreProbedFirst) {
   // Forcing a built-in format by name bypasses the probe (and here fails: 13 bytes fit no frame size).
   cam::ReplayOptions o;
   o.format = "raw";
-  EXPECT_NE(messageOf([&] { cam::openFrameSource(path, o); }).find("no frame size given"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { cam::openFrameSource(path, o); }).find("no frame size given"), std::string::npos);
 }

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "naovi/camera/camera.h"
+
 namespace camtest {
 
 std::string dataPath(const std::string& relative) {
@@ -23,6 +25,15 @@ std::string dataPath(const std::string& relative) {
     throw std::runtime_error("missing test data " + p);
   }
   return p;
+}
+
+std::string cameraErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const naovi::camera::CameraError& e) {
+    return e.what();
+  }
+  return "(no CameraError)";
 }
 
 std::vector<std::uint8_t> readBytes(const std::string& path) {

@@ -1,7 +1,9 @@
-// Helpers for the camera tests: the recorded data folder, temporary directories, files and CSVs.
+// Helpers for the camera tests: the recorded data folder, temporary directories, files and CSVs,
+// the message of a CameraError.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -11,6 +13,9 @@ namespace camtest {
 // NAOKIT_DATA_DIR (set by ctest) or ../shared/data; fails the test (ADD_FAILURE + throw) if the
 // folder or the file is missing.
 std::string dataPath(const std::string& relative);
+
+// The what() of the CameraError f throws, or "(no CameraError)".
+std::string cameraErrorOf(const std::function<void()>& f);
 
 std::vector<std::uint8_t> readBytes(const std::string& path);
 void writeBytes(const std::string& path, const std::uint8_t* data, std::size_t n);

@@ -9,20 +9,13 @@
 #include <algorithm>
 
 #include "fake_v4l2.h"
+#include "test_util.h"
 
 namespace cam = naovi::camera;
+using camtest::cameraErrorOf;
 using fake::FakeV4l2;
 
 namespace {
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const cam::CameraError& e) {
-    return e.what();
-  }
-  return "(no CameraError)";
-}
 
 // Index of the first call equal to `what` at or after `from`; calls.size() if none.
 std::size_t find(const FakeV4l2& d, const std::string& what, std::size_t from = 0) {
@@ -87,31 +80,31 @@ TEST(V4l2, SetUpErrorsNameTheDeviceAndTheStep) {
     FakeV4l2 dev;
     cam::V4l2Options o;
     o.device = "/dev/video7";
-    EXPECT_NE(messageOf([&] { cam::V4l2Camera c(o, dev); }).find("/dev/video7: open failed (ENOENT"),
+    EXPECT_NE(cameraErrorOf([&] { cam::V4l2Camera c(o, dev); }).find("/dev/video7: open failed (ENOENT"),
               std::string::npos);
   }
   {
     FakeV4l2 dev;
     dev.capabilities = V4L2_CAP_VIDEO_CAPTURE;  // no streaming I/O
-    EXPECT_NE(messageOf([&] { cam::V4l2Camera c({}, dev); }).find("does not support streaming"), std::string::npos);
+    EXPECT_NE(cameraErrorOf([&] { cam::V4l2Camera c({}, dev); }).find("does not support streaming"), std::string::npos);
     EXPECT_EQ(dev.openFds, 0);
   }
   {
     FakeV4l2 dev;
     dev.sizes = {{320, 240}};  // the driver adjusts 640x480 down instead of failing
-    const std::string m = messageOf([&] { cam::V4l2Camera c({}, dev); });
+    const std::string m = cameraErrorOf([&] { cam::V4l2Camera c({}, dev); });
     EXPECT_NE(m.find("granted YUYV 320x240"), std::string::npos) << m;
     EXPECT_EQ(dev.openFds, 0);
   }
   {
     FakeV4l2 dev;
     dev.maxBuffers = 1;
-    EXPECT_NE(messageOf([&] { cam::V4l2Camera c({}, dev); }).find("granted 1 buffers"), std::string::npos);
+    EXPECT_NE(cameraErrorOf([&] { cam::V4l2Camera c({}, dev); }).find("granted 1 buffers"), std::string::npos);
   }
   {
     FakeV4l2 dev;
     dev.failNext(VIDIOC_S_PARM, EINVAL);
-    EXPECT_NE(messageOf([&] { cam::V4l2Camera c({}, dev); }).find("VIDIOC_S_PARM (30 fps) failed (EINVAL"),
+    EXPECT_NE(cameraErrorOf([&] { cam::V4l2Camera c({}, dev); }).find("VIDIOC_S_PARM (30 fps) failed (EINVAL"),
               std::string::npos);
   }
   {
@@ -119,7 +112,7 @@ TEST(V4l2, SetUpErrorsNameTheDeviceAndTheStep) {
     cam::V4l2Options o;
     o.width = 1280;
     o.height = 960;
-    EXPECT_NE(messageOf([&] { cam::V4l2Camera c(o, dev); }).find("unsupported size"), std::string::npos);
+    EXPECT_NE(cameraErrorOf([&] { cam::V4l2Camera c(o, dev); }).find("unsupported size"), std::string::npos);
   }
 }
 
@@ -248,7 +241,7 @@ TEST(V4l2, SpuriousWakeupsAndTransientErrorsAreRetried) {
   // EIO that does not stop: an error naming the call.
   dev.produce();
   dev.failNext(VIDIOC_DQBUF, EIO, 100);
-  const std::string m = messageOf([&] { c.waitFrame(f, 100); });
+  const std::string m = cameraErrorOf([&] { c.waitFrame(f, 100); });
   EXPECT_NE(m.find("/dev/video0: VIDIOC_DQBUF"), std::string::npos) << m;
   EXPECT_NE(m.find("EIO"), std::string::npos) << m;
 }
@@ -262,7 +255,7 @@ TEST(V4l2, AVanishedDeviceIsAnErrorNotACrash) {
   ASSERT_EQ(c->waitFrame(f, 100), cam::WaitStatus::Frame);
   dev.vanish();
   cam::Frame g;
-  const std::string m = messageOf([&] { c->waitFrame(g, 100); });
+  const std::string m = cameraErrorOf([&] { c->waitFrame(g, 100); });
   EXPECT_NE(m.find("vanished"), std::string::npos) << m;
   EXPECT_NE(m.find("ENODEV"), std::string::npos) << m;
   EXPECT_THROW(c->release(f), cam::CameraError);  // QBUF fails with ENODEV too
@@ -277,15 +270,15 @@ TEST(V4l2, BufferBookkeeping) {
   o.drainToNewest = false;
   cam::V4l2Camera c(o, dev);
   cam::Frame f[4];
-  EXPECT_NE(messageOf([&] { c.waitFrame(f[0], 0); }).find("not streaming"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { c.waitFrame(f[0], 0); }).find("not streaming"), std::string::npos);
   c.start();
   dev.produce(4);
   for (auto& x : f) ASSERT_EQ(c.waitFrame(x, 0), cam::WaitStatus::Frame);
   cam::Frame more;
-  EXPECT_NE(messageOf([&] { c.waitFrame(more, 0); }).find("all 4 buffers are held"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { c.waitFrame(more, 0); }).find("all 4 buffers are held"), std::string::npos);
   cam::Frame copy = f[0];
   c.release(f[0]);
-  EXPECT_NE(messageOf([&] { c.release(copy); }).find("not held"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { c.release(copy); }).find("not held"), std::string::npos);
   cam::Frame foreign = f[1];
   foreign.owner = &foreign;
   EXPECT_THROW(c.release(foreign), cam::CameraError);
@@ -312,11 +305,11 @@ TEST(V4l2, ControlsGoThroughSCtrlWithRangeChecks) {
   EXPECT_EQ(dev.controls[V4L2_CID_AUTOGAIN].value, 0);
   EXPECT_NE(find(dev, "S_CTRL Exposure=200"), dev.calls.size());
   EXPECT_NE(find(dev, "S_CTRL Gain=50"), dev.calls.size());
-  const std::string range = messageOf([&] { c.setControl(cam::Control::Exposure, 9999); });
+  const std::string range = cameraErrorOf([&] { c.setControl(cam::Control::Exposure, 9999); });
   EXPECT_NE(range.find("outside the range 0..510"), std::string::npos) << range;
   EXPECT_EQ(dev.controls[V4L2_CID_EXPOSURE].value, 200);
   dev.failNext(VIDIOC_S_CTRL, EBUSY);
-  EXPECT_NE(messageOf([&] { c.setControl(cam::Control::Gain, 60); }).find("EBUSY"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { c.setControl(cam::Control::Gain, 60); }).find("EBUSY"), std::string::npos);
 
   // A modern driver (V6 style): EXPOSURE_AUTO menu, absolute exposure, white balance temperature.
   FakeV4l2 v6;
@@ -337,7 +330,7 @@ TEST(V4l2, ControlsGoThroughSCtrlWithRangeChecks) {
   c6.setControl(cam::Control::WhiteBalance, 5000);
   EXPECT_EQ(v6.controls[V4L2_CID_WHITE_BALANCE_TEMPERATURE].value, 5000);
   v6.controls.erase(V4L2_CID_GAIN);
-  EXPECT_NE(messageOf([&] { c6.setControl(cam::Control::Gain, 1); }).find("has no control for Gain"),
+  EXPECT_NE(cameraErrorOf([&] { c6.setControl(cam::Control::Gain, 1); }).find("has no control for Gain"),
             std::string::npos);
 }
 
@@ -398,7 +391,7 @@ TEST(V4l2, NaoV3SwitchErrors) {
     dev.boardVersion = 1;
     cam::V4l2Options o;
     o.model = cam::NaoModel::V3;
-    const std::string m = messageOf([&] { cam::V4l2Camera c(o, dev); });
+    const std::string m = cameraErrorOf([&] { cam::V4l2Camera c(o, dev); });
     EXPECT_NE(m.find("board version 1"), std::string::npos) << m;
     EXPECT_EQ(dev.openFds, 0);
   }
@@ -407,7 +400,7 @@ TEST(V4l2, NaoV3SwitchErrors) {
     dev.i2cPath = "/dev/i2c-9";
     cam::V4l2Options o;
     o.model = cam::NaoModel::V3;
-    EXPECT_NE(messageOf([&] { cam::V4l2Camera c(o, dev); }).find("/dev/i2c-0: cannot open"), std::string::npos);
+    EXPECT_NE(cameraErrorOf([&] { cam::V4l2Camera c(o, dev); }).find("/dev/i2c-0: cannot open"), std::string::npos);
   }
 }
 
@@ -433,5 +426,5 @@ TEST(V4l2, NaoV4AndLaterHaveOneDevicePerCamera) {
   t.release(ft);
   b.release(fb);
   EXPECT_NO_THROW(t.selectCamera(naovi::CameraId::Top));
-  EXPECT_NE(messageOf([&] { t.selectCamera(naovi::CameraId::Bottom); }).find("its own device"), std::string::npos);
+  EXPECT_NE(cameraErrorOf([&] { t.selectCamera(naovi::CameraId::Bottom); }).find("its own device"), std::string::npos);
 }

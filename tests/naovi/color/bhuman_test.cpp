@@ -13,7 +13,7 @@ void run(std::vector<std::uint8_t>& b, std::uint32_t len, std::uint8_t cls) {
   for (int i = 0; i < 4; ++i) b.push_back(static_cast<std::uint8_t>(len >> (8 * i)));
   b.push_back(cls);
 }
-std::string errorOf(const std::vector<std::uint8_t>& b) {
+std::string colTableErrorOf(const std::vector<std::uint8_t>& b) {
   try {
     parseBHumanColTable(b, "ct.c64");
   } catch (const LutError& e) {
@@ -53,16 +53,16 @@ TEST(BHumanColTable, MapsAllNineClasses) {
 TEST(BHumanColTable, BadInputNamesTheByteOffset) {
   std::vector<std::uint8_t> b;
   run(b, 100, 5);
-  EXPECT_THAT(errorOf(b), HasSubstr("ct.c64: byte offset 5: the runs cover 100 cells"));
+  EXPECT_THAT(colTableErrorOf(b), HasSubstr("ct.c64: byte offset 5: the runs cover 100 cells"));
   b.push_back(1);
-  EXPECT_THAT(errorOf(b), HasSubstr("byte offset 5: truncated run"));
+  EXPECT_THAT(colTableErrorOf(b), HasSubstr("byte offset 5: truncated run"));
   std::vector<std::uint8_t> c;
   run(c, 1, 9);
-  EXPECT_THAT(errorOf(c), HasSubstr("byte offset 4: unknown class 9"));
+  EXPECT_THAT(colTableErrorOf(c), HasSubstr("byte offset 4: unknown class 9"));
   std::vector<std::uint8_t> d;
   run(d, static_cast<std::uint32_t>(CubeLut::kCells + 1), 5);
-  EXPECT_THAT(errorOf(d), HasSubstr("byte offset 0: run of 262145"));
-  EXPECT_THAT(errorOf({}), HasSubstr("the runs cover 0 cells"));
+  EXPECT_THAT(colTableErrorOf(d), HasSubstr("byte offset 0: run of 262145"));
+  EXPECT_THAT(colTableErrorOf({}), HasSubstr("the runs cover 0 cells"));
   EXPECT_THROW(importBHumanColTable("/nonexistent.c64"), LutError);
 }
 

@@ -10,7 +10,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-std::string errorOf(const std::string& text, const std::string& name = "t.lut") {
+std::string lutFileErrorOf(const std::string& text, const std::string& name = "t.lut") {
   try {
     parseLut(text, name);
   } catch (const LutError& e) {
@@ -80,31 +80,33 @@ TEST(LutFile, CubeRoundTrip) {
 }
 
 TEST(LutFile, ErrorsNameFileLineAndField) {
-  EXPECT_THAT(errorOf(""), HasSubstr("t.lut:0: field 'header'"));
-  EXPECT_THAT(errorOf("naokit-lut 2 bits\n"), HasSubstr("t.lut:1: field 'version': version 2 is not supported"));
-  EXPECT_THAT(errorOf("naokit-lut x bits\n"), HasSubstr("t.lut:1: field 'version'"));
-  EXPECT_THAT(errorOf("\nnaokit-lut 1 sphere\n"), HasSubstr("t.lut:2: field 'kind'"));
-  EXPECT_THAT(errorOf("hello\n"), HasSubstr("t.lut:1: field 'header'"));
+  EXPECT_THAT(lutFileErrorOf(""), HasSubstr("t.lut:0: field 'header'"));
+  EXPECT_THAT(lutFileErrorOf("naokit-lut 2 bits\n"), HasSubstr("t.lut:1: field 'version': version 2 is not supported"));
+  EXPECT_THAT(lutFileErrorOf("naokit-lut x bits\n"), HasSubstr("t.lut:1: field 'version'"));
+  EXPECT_THAT(lutFileErrorOf("\nnaokit-lut 1 sphere\n"), HasSubstr("t.lut:2: field 'kind'"));
+  EXPECT_THAT(lutFileErrorOf("hello\n"), HasSubstr("t.lut:1: field 'header'"));
   const std::string h = "naokit-lut 1 bits\nclass green #00a000\n";
-  EXPECT_THAT(errorOf(h + "range green Y 40-300\n"), HasSubstr("t.lut:3: field 'range': value 300 outside 0..255"));
-  EXPECT_THAT(errorOf(h + "range green Y 50-40\n"), HasSubstr("t.lut:3: field 'range'"));
-  EXPECT_THAT(errorOf(h + "range green Q 1-2\n"), HasSubstr("t.lut:3: field 'channel'"));
-  EXPECT_THAT(errorOf(h + "range blue Y 1-2\n"), HasSubstr("t.lut:3: field 'class': unknown class 'blue'"));
-  EXPECT_THAT(errorOf(h + "bits green Y 00ff\n"), HasSubstr("t.lut:3: field 'bits'"));
-  EXPECT_THAT(errorOf(h + "bits green Y " + std::string(63, '0') + "g\n"), HasSubstr("t.lut:3: field 'bits'"));
-  EXPECT_THAT(errorOf("naokit-lut 1 bits\nclass green 00a000\n"), HasSubstr("t.lut:2: field 'colour'"));
-  EXPECT_THAT(errorOf(h + "class green #ffffff\n"), HasSubstr("t.lut:3: field 'class': class 'green' declared twice"));
-  EXPECT_THAT(errorOf(h + "colour green\n"), HasSubstr("t.lut:3: field 'colour': unknown key"));
-  EXPECT_THAT(errorOf("naokit-lut 1 bits\n"), HasSubstr("field 'class': no classes"));
-  EXPECT_THAT(errorOf(h + "cells 262144:0\n"), HasSubstr("t.lut:3: field 'cells'"));
+  EXPECT_THAT(lutFileErrorOf(h + "range green Y 40-300\n"),
+              HasSubstr("t.lut:3: field 'range': value 300 outside 0..255"));
+  EXPECT_THAT(lutFileErrorOf(h + "range green Y 50-40\n"), HasSubstr("t.lut:3: field 'range'"));
+  EXPECT_THAT(lutFileErrorOf(h + "range green Q 1-2\n"), HasSubstr("t.lut:3: field 'channel'"));
+  EXPECT_THAT(lutFileErrorOf(h + "range blue Y 1-2\n"), HasSubstr("t.lut:3: field 'class': unknown class 'blue'"));
+  EXPECT_THAT(lutFileErrorOf(h + "bits green Y 00ff\n"), HasSubstr("t.lut:3: field 'bits'"));
+  EXPECT_THAT(lutFileErrorOf(h + "bits green Y " + std::string(63, '0') + "g\n"), HasSubstr("t.lut:3: field 'bits'"));
+  EXPECT_THAT(lutFileErrorOf("naokit-lut 1 bits\nclass green 00a000\n"), HasSubstr("t.lut:2: field 'colour'"));
+  EXPECT_THAT(lutFileErrorOf(h + "class green #ffffff\n"),
+              HasSubstr("t.lut:3: field 'class': class 'green' declared twice"));
+  EXPECT_THAT(lutFileErrorOf(h + "colour green\n"), HasSubstr("t.lut:3: field 'colour': unknown key"));
+  EXPECT_THAT(lutFileErrorOf("naokit-lut 1 bits\n"), HasSubstr("field 'class': no classes"));
+  EXPECT_THAT(lutFileErrorOf(h + "cells 262144:0\n"), HasSubstr("t.lut:3: field 'cells'"));
   const std::string c = "naokit-lut 1 cube64\nclass green #00a000\n";
-  EXPECT_THAT(errorOf(c + "cells 100:0\n"), HasSubstr("field 'cells': the runs cover 100 cells, need 262144"));
-  EXPECT_THAT(errorOf(c + "cells 262144:2\n"), HasSubstr("t.lut:3: field 'cells': value 2 outside 0..1"));
-  EXPECT_THAT(errorOf(c + "cells 262144:0 1:0\n"), HasSubstr("t.lut:3: field 'cells': runs go past"));
-  EXPECT_THAT(errorOf(c + "range green Y 1\n"), HasSubstr("t.lut:3: field 'range'"));
+  EXPECT_THAT(lutFileErrorOf(c + "cells 100:0\n"), HasSubstr("field 'cells': the runs cover 100 cells, need 262144"));
+  EXPECT_THAT(lutFileErrorOf(c + "cells 262144:2\n"), HasSubstr("t.lut:3: field 'cells': value 2 outside 0..1"));
+  EXPECT_THAT(lutFileErrorOf(c + "cells 262144:0 1:0\n"), HasSubstr("t.lut:3: field 'cells': runs go past"));
+  EXPECT_THAT(lutFileErrorOf(c + "range green Y 1\n"), HasSubstr("t.lut:3: field 'range'"));
   std::string nine = "naokit-lut 1 bits\n";
   for (int i = 0; i < 9; ++i) nine += "class c" + std::to_string(i) + " #000000\n";
-  EXPECT_THAT(errorOf(nine), HasSubstr("t.lut:10: field 'class': more than 8 classes"));
+  EXPECT_THAT(lutFileErrorOf(nine), HasSubstr("t.lut:10: field 'class': more than 8 classes"));
 }
 
 TEST(LutFile, LoadNamesTheFile) {

@@ -11,11 +11,10 @@
 namespace naovi::scan {
 namespace {
 
+using testing::exactClasses;
 using testing::naoCamera;
 using testing::Rendered;
 using testing::renderFrame;
-
-ClassMapClassifier exact(const Rendered& r) { return ClassMapClassifier{r.truth.classes.data(), r.truth.width}; }
 
 // Largest distance (rows) between the boundary model and the truth over all columns with truth.
 double maxError(const FieldBoundary& fb, const render::Truth& t) {
@@ -51,7 +50,7 @@ TEST(FieldBoundary, WithinTwoPixelsOfTruthOnRenderedFrames) {
                        FieldBoundaryConfig::Model::Representative}) {
       FieldBoundaryConfig cfg;
       cfg.model = model;
-      const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+      const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exactClasses(r), cfg);
       ASSERT_EQ(fb.status, FieldBoundary::Status::Found) << p.x << "," << p.y;
       EXPECT_EQ(fb.found, 9);
       const int withTruth = static_cast<int>(
@@ -75,9 +74,9 @@ TEST(FieldBoundary, RansacRejectsAnOccluder) {
   const Rendered r = renderFrame(s, cam);
   FieldBoundaryConfig cfg;
   cfg.model = FieldBoundaryConfig::Model::Regression;
-  const FieldBoundary reg = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+  const FieldBoundary reg = findFieldBoundary(r.image.view(), r.camera, exactClasses(r), cfg);
   cfg.model = FieldBoundaryConfig::Model::Ransac;
-  const FieldBoundary ran = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+  const FieldBoundary ran = findFieldBoundary(r.image.view(), r.camera, exactClasses(r), cfg);
   ASSERT_EQ(ran.status, FieldBoundary::Status::Found);
   EXPECT_FALSE(ran.inlier[4]) << "the occluded middle scanline must be an outlier";
   EXPECT_GT(ran.v[4], r.truth.fieldBoundary[ran.u[4]] + 10) << "the robot must hide the edge on that scanline";
@@ -91,7 +90,7 @@ TEST(FieldBoundary, RepresentativesFollowACorner) {
   const Rendered r = renderFrame(plainScene(1.0, 0.5, std::atan2(2.2, 2.7)), naoCamera(0.0, 0.12));
   FieldBoundaryConfig cfg;
   cfg.model = FieldBoundaryConfig::Model::Representative;
-  const FieldBoundary rep = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+  const FieldBoundary rep = findFieldBoundary(r.image.view(), r.camera, exactClasses(r), cfg);
   ASSERT_EQ(rep.status, FieldBoundary::Status::Found);
   ASSERT_EQ(rep.regions, 3);
   for (int i = 0; i < rep.regions; ++i) {
@@ -99,7 +98,7 @@ TEST(FieldBoundary, RepresentativesFollowACorner) {
     EXPECT_NEAR(rep.repV[i], r.truth.fieldBoundary[u], 2.5) << "region " << i;
   }
   cfg.model = FieldBoundaryConfig::Model::Regression;
-  const FieldBoundary reg = findFieldBoundary(r.image.view(), r.camera, exact(r), cfg);
+  const FieldBoundary reg = findFieldBoundary(r.image.view(), r.camera, exactClasses(r), cfg);
   // The corner is the highest point of the boundary: a single line misses it by more.
   EXPECT_GT(maxError(reg, r.truth), 2.0);
 }
@@ -109,7 +108,7 @@ TEST(FieldBoundary, GoalLimitThroughPostTops) {
   render::Scene s = plainScene(1.0, 0.0, 0.0);
   s.showGoals = true;
   const Rendered r = renderFrame(s, naoCamera(0.0, 0.05));
-  const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact(r));
+  const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exactClasses(r));
   ASSERT_EQ(fb.status, FieldBoundary::Status::Found);
   int checked = 0;
   for (const auto& o : r.truth.objects) {
@@ -127,20 +126,20 @@ TEST(FieldBoundary, BadInputAndEmptyResults) {
   const Rendered r = renderFrame(plainScene(1.5, 0, 0), naoCamera(0, 0.15));
   // Wrong size: the image does not match the camera model.
   const auto small = naoCamera(0, 0.15, 0, 160, 120);
-  EXPECT_THROW(findFieldBoundary(r.image.view(), small, exact(r)), std::invalid_argument);
+  EXPECT_THROW(findFieldBoundary(r.image.view(), small, exactClasses(r)), std::invalid_argument);
   ImageView broken = r.image.view();
   broken.width = 319;
-  EXPECT_THROW(findFieldBoundary(broken, r.camera, exact(r)), std::invalid_argument);
+  EXPECT_THROW(findFieldBoundary(broken, r.camera, exactClasses(r)), std::invalid_argument);
   FieldBoundaryConfig bad;
   bad.scanlines = 1;
-  EXPECT_THROW(findFieldBoundary(r.image.view(), r.camera, exact(r), bad), std::invalid_argument);
+  EXPECT_THROW(findFieldBoundary(r.image.view(), r.camera, exactClasses(r), bad), std::invalid_argument);
   bad = {};
   bad.regions = 10;
-  EXPECT_THROW(findFieldBoundary(r.image.view(), r.camera, exact(r), bad), std::invalid_argument);
+  EXPECT_THROW(findFieldBoundary(r.image.view(), r.camera, exactClasses(r), bad), std::invalid_argument);
 
   // Looking at the sky: no ground, boundary at the bottom.
   const Rendered sky = renderFrame(plainScene(0, 0, 0), naoCamera(0, -0.7));
-  FieldBoundary fb = findFieldBoundary(sky.image.view(), sky.camera, exact(sky));
+  FieldBoundary fb = findFieldBoundary(sky.image.view(), sky.camera, exactClasses(sky));
   EXPECT_EQ(fb.status, FieldBoundary::Status::NoGround);
   EXPECT_EQ(fb.at(100), sky.truth.height);
   EXPECT_EQ(fb.limitAt(100), sky.truth.height);
@@ -148,7 +147,7 @@ TEST(FieldBoundary, BadInputAndEmptyResults) {
   render::Scene none = plainScene(0, 0, 0);
   none.showCarpet = false;
   const Rendered ng = renderFrame(none, naoCamera(0, 0.3));
-  fb = findFieldBoundary(ng.image.view(), ng.camera, exact(ng));
+  fb = findFieldBoundary(ng.image.view(), ng.camera, exactClasses(ng));
   EXPECT_EQ(fb.status, FieldBoundary::Status::NoGreen);
   EXPECT_EQ(fb.found, 0);
   EXPECT_EQ(fb.at(5), ng.truth.height);
@@ -232,7 +231,7 @@ TEST(FieldBoundary, SampledWalkFindsThePlainWalksPoints) {
       seed = seed * 1664525u + 1013904223u;
       if ((seed >> 24) < 90) c = 0;
     }
-    const ClassMapClassifier cmaps[2] = {exact(r), ClassMapClassifier{holes.data(), r.truth.width}};
+    const ClassMapClassifier cmaps[2] = {exactClasses(r), ClassMapClassifier{holes.data(), r.truth.width}};
     for (const ClassMapClassifier& cls : cmaps)
       for (int m = 1; m <= 5; ++m) {
         FieldBoundaryConfig cfg;

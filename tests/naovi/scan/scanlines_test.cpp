@@ -10,11 +10,10 @@
 namespace naovi::scan {
 namespace {
 
+using testing::exactClasses;
 using testing::naoCamera;
 using testing::Rendered;
 using testing::renderFrame;
-
-ClassMapClassifier exact(const Rendered& r) { return ClassMapClassifier{r.truth.classes.data(), r.truth.width}; }
 
 Rendered ballScene() {
   render::Scene s;
@@ -26,7 +25,7 @@ Rendered ballScene() {
 
 TEST(ScanlineSegmenter, RunsTileEachScanlineAndMatchTheClasses) {
   const Rendered r = ballScene();
-  const auto cls = exact(r);
+  const auto cls = exactClasses(r);
   const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, cls);
   ASSERT_EQ(fb.status, FieldBoundary::Status::Found);
   ScanlineSegmenter seg(320, 240, ScanlineConfig{4, 16, 1});
@@ -86,7 +85,7 @@ Box classBox(const render::Truth& t, int cls) {
 
 TEST(ScanlineSegmenter, BallBlobMatchesTruth) {
   const Rendered r = ballScene();
-  const auto cls = exact(r);
+  const auto cls = exactClasses(r);
   const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, cls);
   ScanlineSegmenter seg(320, 240);
   seg.segment(r.image.view(), fb, cls);
@@ -117,7 +116,7 @@ TEST(ScanlineSegmenter, BallBlobMatchesTruth) {
 TEST(RunLengthSegmenter, BlobsMatchTruthExactly) {
   const Rendered r = ballScene();
   std::vector<std::uint8_t> classes(320 * 240);
-  classifyImage(r.image.view(), exact(r), classes.data());
+  classifyImage(r.image.view(), exactClasses(r), classes.data());
   EXPECT_EQ(classes, r.truth.classes);
   RunLengthSegmenter rle(320, 240);
   rle.segment(classes.data());
@@ -168,7 +167,7 @@ TEST(RunLengthSegmenter, SeparatesTouchingDiagonals) {
 TEST(GridSegmenter, RowsSampledEveryNth) {
   const Rendered r = ballScene();
   GridSegmenter grid(320, 240, 4);
-  grid.segment(r.image.view(), exact(r));
+  grid.segment(r.image.view(), exactClasses(r));
   int rows = 0, lastRow = -1;
   for (int i = 0; i < grid.runCount(); ++i) {
     const scan::Run& run = grid.runs()[i];
@@ -189,20 +188,20 @@ TEST(Segmenters, BadInput) {
   EXPECT_THROW(GridSegmenter(320, 240, 0), std::invalid_argument);
   EXPECT_THROW(RunLengthSegmenter(-1, 3), std::invalid_argument);
   const Rendered r = ballScene();
-  const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact(r));
+  const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exactClasses(r));
   ScanlineSegmenter small(160, 120);
-  EXPECT_THROW(small.segment(r.image.view(), fb, exact(r)), std::invalid_argument);
+  EXPECT_THROW(small.segment(r.image.view(), fb, exactClasses(r)), std::invalid_argument);
   GridSegmenter g(160, 120, 2);
-  EXPECT_THROW(g.segment(r.image.view(), exact(r)), std::invalid_argument);
+  EXPECT_THROW(g.segment(r.image.view(), exactClasses(r)), std::invalid_argument);
 }
 
 TEST(ScanlineSegmenter, SkyGivesNoRuns) {
   render::Scene s;
   const Rendered r = renderFrame(s, naoCamera(0, -0.7));
-  const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exact(r));
+  const FieldBoundary fb = findFieldBoundary(r.image.view(), r.camera, exactClasses(r));
   ASSERT_EQ(fb.status, FieldBoundary::Status::NoGround);
   ScanlineSegmenter seg(320, 240);
-  seg.segment(r.image.view(), fb, exact(r));
+  seg.segment(r.image.view(), fb, exactClasses(r));
   EXPECT_EQ(seg.runCount(), 0);
   seg.makeBlobs();
   EXPECT_EQ(seg.blobCount(), 0);

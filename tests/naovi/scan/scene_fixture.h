@@ -6,6 +6,7 @@
 #include "naovi/color/lut.h"
 #include "naovi/geometry/camera_model.h"
 #include "naovi/render/renderer.h"
+#include "naovi/scan/classifier.h"
 
 namespace naovi::testing {
 
@@ -27,6 +28,11 @@ inline Rendered renderFrame(const render::Scene& scene, const geometry::CameraMo
   Rendered r{scene, camera, Image(), render::Truth()};
   render::renderScene(r.scene, r.camera, r.image, r.truth);
   return r;
+}
+
+// The renderer's exact class of every pixel, as a classifier.
+inline scan::ClassMapClassifier exactClasses(const Rendered& r) {
+  return scan::ClassMapClassifier{r.truth.classes.data(), r.truth.width};
 }
 
 // Boxes around the renderer's class colours; white and yellow overlap on purpose (masks with two bits,
