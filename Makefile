@@ -3,6 +3,11 @@
 #   make test   set-up and every test: native -Werror, ASan+UBSan, Geode cross build under qemu, format
 JOBS ?= $(shell nproc)
 GEN  := -G Ninja
+# Line tables only (what sanitizer reports and profiles need) and the tests in unity batches: both cut
+# the compile time, which is most of `make test` (docs/building.md, "CMake options").
+DEBUG_INFO ?= lines
+UNITY_TESTS ?= ON
+GEN  += -DNAOKIT_DEBUG_INFO=$(DEBUG_INFO) -DNAOKIT_UNITY_TESTS=$(UNITY_TESTS)
 NATIVE := build/native
 ASAN   := build/asan
 GEODE  := build/geode
