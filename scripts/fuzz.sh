@@ -15,21 +15,28 @@ LIB_SRCS=(src/common/log/*.cpp src/common/value.cpp src/common/value_codec.cpp s
 FLAGS=(-std=c++17 -O1 -g -Iinclude -fno-omit-frame-pointer)
 SAN=(-fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 
+# The seed writer and every target are built side by side (each build is one compiler process), then
+# the targets run side by side (one a core: each libFuzzer run is one process).
 echo "=== fuzz: building into $OUT"
-"$CXX" "${FLAGS[@]}" fuzz/seed_log.cpp "${LIB_SRCS[@]}" -pthread -o "$OUT/seed_log"
+builds=()
+"$CXX" "${FLAGS[@]}" fuzz/seed_log.cpp "${LIB_SRCS[@]}" -pthread -o "$OUT/seed_log" &
+builds+=($!)
+names=()
+for src in fuzz/*_fuzz.cpp; do
+  name=$(basename "$src" .cpp)
+  "$CXX" "${FLAGS[@]}" "${SAN[@]}" "$src" "${LIB_SRCS[@]}" -pthread -o "$OUT/$name" &
+  builds+=($!)
+  mkdir -p "$OUT/corpus/$name"
+  names+=("$name")
+done
+for pid in "${builds[@]}"; do
+  wait "$pid" || { echo "fuzz.sh: a build failed (compiler output above)"; exit 1; }
+done
 rm -rf "$OUT/seeds" && mkdir -p "$OUT/seeds/log_reader_fuzz" "$OUT/seeds/log_codec_fuzz"
 "$OUT/seed_log" "$OUT/seeds/log_reader_fuzz/raw.nklog" 0
 "$OUT/seed_log" "$OUT/seeds/log_reader_fuzz/compressed.nklog" 1
 cp "$OUT/seeds/log_reader_fuzz/raw.nklog" "$OUT/seeds/log_codec_fuzz/"
 
-# Build every target, then run them side by side (one a core: each libFuzzer run is one process).
-names=()
-for src in fuzz/*_fuzz.cpp; do
-  name=$(basename "$src" .cpp)
-  "$CXX" "${FLAGS[@]}" "${SAN[@]}" "$src" "${LIB_SRCS[@]}" -pthread -o "$OUT/$name"
-  mkdir -p "$OUT/corpus/$name"
-  names+=("$name")
-done
 pids=()
 for name in "${names[@]}"; do
   echo "=== fuzz: $name for ${SECONDS_PER_TARGET}s"
