@@ -28,7 +28,8 @@
 //     rows), and cut where a point leaves the chain's straight line by more than `maxEdgeDeviation` px
 //     (a post's edge is a straight line; a robot's leg or a person bends). Chains of at least 2
 //     `minWidth` rows leaning at most `maxSlope` px per row (camera roll) are kept.
-//  5. Bars: two chains a post's width apart that overlap in rows, at least one of which rises
+//  5. Bars (only pairs whose end columns can lie a post's width apart are examined, the chains
+//     sorted by column): two chains a post's width apart that overlap in rows, at least one of which rises
 //     `minRise` narrowest widths above the boundary at its column or reaches the image top (a post
 //     does, see below; the carpet's texture, lines and feet never do: other pairs are not examined);
 //     their width (at the overlap's top and bottom) must not change by more than max(2 px,
@@ -181,9 +182,10 @@ class WhitePostDetector {
   WhitePostConfig cfg_;
   int width_ = 0, height_ = 0;
   std::vector<std::uint8_t> cls_, chromaField_;
-  std::vector<int> boundary_, hist_, noise_, side_, support_;
-  std::vector<std::int16_t> grad_;
-  std::vector<int> lastChain_, lastRow_, pointChain_;
+  std::vector<int> boundary_, hist_, noise_, side_, support_, colSum_, mag_, edgeU_, rowStart_, weakU_, weakStart_;
+  std::vector<int> lastChain_, lastRow_, pointChain_, order_, window_;
+  std::vector<double> lo_, hi_;
+  std::vector<char> rising_;
   std::vector<Chain> all_, chains_;
   std::vector<WhitePost> posts_, candidates_, kept_;
   const char* status_ = nullptr;

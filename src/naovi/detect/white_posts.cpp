@@ -70,15 +70,20 @@ void WhitePostDetector::setConfig(const WhitePostConfig& cfg) {
 bool WhitePostDetector::classify(const ImageView& img) {
   const int w = img.width, h = img.height;
   // 1. Field colour: the greenish chroma peak of the lower two thirds.
+  // Every other macropixel of every other row, its first luma sample (bytes in the view's order).
+  const bool yuyv = img.format == PixelFormat::YUYV;
+  const int iy0 = yuyv ? 0 : 1, iy1 = yuyv ? 2 : 3, iu = yuyv ? 1 : 0, iv = yuyv ? 3 : 2;
   hist_.assign(64 * 64, 0);
   int samples = 0;
-  for (int v = h / 3; v < h; v += 2)
-    for (int u = 0; u < w; u += 2) {
-      const int y = img.y(u, v);
+  for (int v = h / 3; v < h; v += 2) {
+    const std::uint8_t* in = img.row(v);
+    for (int u = 0; u < w; u += 2, in += 4) {
+      const int y = in[iy0];
       if (y < 24 || y > 240) continue;
-      ++hist_[(img.cb(u, v) >> 2) * 64 + (img.cr(u, v) >> 2)];
+      ++hist_[(in[iu] >> 2) * 64 + (in[iv] >> 2)];
       ++samples;
     }
+  }
   int best = -1, bestCount = 0;
   for (int bu = 1; bu < 40; ++bu)
     for (int bv = 1; bv < 32; ++bv) {
@@ -91,21 +96,23 @@ bool WhitePostDetector::classify(const ImageView& img) {
       }
     }
   if (best < 0 || bestCount < cfg_.minFieldShare * samples) return false;
-  const double pu = (best / 64) * 4 + 2, pv = (best % 64) * 4 + 2;
+  const int pu = (best / 64) * 4 + 2, pv = (best % 64) * 4 + 2;
   const double r2 = cfg_.fieldChromaRadius * cfg_.fieldChromaRadius;
   double su = 0, sv = 0, suu = 0, svv = 0, n = 0;
   hist_.assign(256, 0);  // luma of the field samples
-  for (int v = h / 3; v < h; v += 2)
-    for (int u = 0; u < w; u += 2) {
-      const double cb = img.cb(u, v), cr = img.cr(u, v);
+  for (int v = h / 3; v < h; v += 2) {
+    const std::uint8_t* in = img.row(v);
+    for (int u = 0; u < w; u += 2, in += 4) {
+      const int cb = in[iu], cr = in[iv];
       if ((cb - pu) * (cb - pu) + (cr - pv) * (cr - pv) > r2) continue;
       su += cb;
       sv += cr;
       suu += cb * cb;
       svv += cr * cr;
       n += 1;
-      ++hist_[img.y(u, v)];
+      ++hist_[in[iy0]];
     }
+  }
   if (n < 1) return false;
   const double mu = su / n, mv = sv / n;
   if (mv > 128 - cfg_.minFieldRedDeficit) return false;  // grey or reddish: not a field
@@ -125,29 +132,29 @@ bool WhitePostDetector::classify(const ImageView& img) {
   const double fieldSat = std::hypot(mu - 128, mv - 128), fieldHue = std::atan2(mv - 128, mu - 128);
   const double cosTol = std::cos(cfg_.fieldHueTolerance * 3.14159265358979 / 180);
   const double minSat = std::max(4.0, cfg_.minFieldSaturation * fieldSat);
+  const double hueU = std::cos(fieldHue), hueV = std::sin(fieldHue);
   chromaField_.assign(128 * 128, 0);
   for (int a = 0; a < 128; ++a)
     for (int b = 0; b < 128; ++b) {
       const double du = 2 * a + 1 - mu, dv = 2 * b + 1 - mv;
-      const double gu = 2 * a + 1 - 128, gv = 2 * b + 1 - 128, sat = std::hypot(gu, gv);
+      const double gu = 2 * a + 1 - 128, gv = 2 * b + 1 - 128, sat = std::sqrt(gu * gu + gv * gv);
       const bool near = du * du + dv * dv <= fieldR * fieldR;
-      const bool hue = sat >= minSat && (gu * std::cos(fieldHue) + gv * std::sin(fieldHue)) >= cosTol * sat;
+      const bool hue = sat >= minSat && (gu * hueU + gv * hueV) >= cosTol * sat;
       chromaField_[a * 128 + b] = near || hue;
     }
   // Shade darkens the carpet: no lower luma bound but black; sheen brightens it: twice the band up.
   const int yLow = 16, yHigh = static_cast<int>(std::ceil(medY + 2 * lumaBand));
   cls_.resize(static_cast<std::size_t>(w) * h);
-  // One chroma lookup per macropixel (two luma samples share U and V), bytes in the view's order.
-  const bool yuyv = img.format == PixelFormat::YUYV;
-  const int iy0 = yuyv ? 0 : 1, iy1 = yuyv ? 2 : 3, iu = yuyv ? 1 : 0, iv = yuyv ? 3 : 2;
+  // One chroma lookup per macropixel (two luma samples share U and V).
+  std::array<std::uint8_t, 256> lumaField{};
+  for (int y = yLow; y <= std::min(255, yHigh); ++y) lumaField[static_cast<std::size_t>(y)] = kField;
   for (int v = 0; v < h; ++v) {
     const std::uint8_t* in = img.row(v);
     std::uint8_t* out = cls_.data() + static_cast<std::size_t>(v) * w;
-    for (int u = 0; u < w; u += 2, in += 4) {
+    for (int u = 0; u + 1 < w; u += 2, in += 4) {
       const std::uint8_t chroma = chromaField_[(in[iu] >> 1) * 128 + (in[iv] >> 1)];
-      const int y0 = in[iy0], y1 = in[iy1];
-      out[u] = chroma && y0 >= yLow && y0 <= yHigh ? kField : 0;
-      out[u + 1] = chroma && y1 >= yLow && y1 <= yHigh ? kField : 0;
+      out[u] = chroma & lumaField[in[iy0]];
+      out[u + 1] = chroma & lumaField[in[iy1]];
     }
   }
   return true;
@@ -156,19 +163,13 @@ bool WhitePostDetector::classify(const ImageView& img) {
 void WhitePostDetector::findChains(const ImageView& img) {
   const int w = width_, h = height_;
   const int off = img.format == PixelFormat::YUYV ? 0 : 1;
-  // 3. Horizontal Sobel gradient.
-  grad_.assign(static_cast<std::size_t>(w) * h, 0);
-  for (int v = 1; v + 1 < h; ++v) {
+  // 3. Horizontal Sobel gradient (row by row, never stored for the whole image).
+  auto sobel = [&](int u, int v) {
     const std::uint8_t* r0 = img.row(v - 1) + off;
     const std::uint8_t* r1 = img.row(v) + off;
     const std::uint8_t* r2 = img.row(v + 1) + off;
-    std::int16_t* g = grad_.data() + static_cast<std::size_t>(v) * w;
-    for (int u = 1; u + 1 < w; ++u) {
-      const int right = r0[2 * u + 2] + 2 * r1[2 * u + 2] + r2[2 * u + 2];
-      const int left = r0[2 * u - 2] + 2 * r1[2 * u - 2] + r2[2 * u - 2];
-      g[u] = static_cast<std::int16_t>(right - left);
-    }
-  }
+    return (r0[2 * u + 2] + 2 * r1[2 * u + 2] + r2[2 * u + 2]) - (r0[2 * u - 2] + 2 * r1[2 * u - 2] + r2[2 * u - 2]);
+  };
   // The field's own texture where the posts stand: the robust spread of the gradient on the field
   // pixels of the band of h / 8 rows below the boundary (the carpet's texture grows towards the camera).
   noise_.assign(kMaxSobel + 1, 0);
@@ -177,30 +178,52 @@ void WhitePostDetector::findChains(const ImageView& img) {
   for (int u = 1; u + 1 < w; u += 2)
     for (int v = std::max(1, boundary_[u]); v + 1 < h && v < boundary_[u] + band; v += 2)
       if (field(u, v)) {
-        ++noise_[std::abs(grad_[static_cast<std::size_t>(v) * w + u])];
+        ++noise_[std::abs(sobel(u, v))];
         count += 1;
       }
   const double sigma = count > 0 ? 1.4826 * quantile(noise_, 0.5, count) : 0;
   const int thr = static_cast<int>(std::ceil(std::max(4 * cfg_.minEdgeContrast, cfg_.edgeNoiseSigmas * sigma)));
   colours_.edgeThreshold = thr;
   const int thrWeak = (thr + 1) / 2;  // a partner edge's points (see detect)
-  // Edge points: local maxima of |gradient| along the row.
+  // Edge points: local maxima of |gradient| along the row. Per row, the vertical (1, 2, 1) sums of
+  // each column once, then the magnitudes of their differences two columns apart.
+  colSum_.resize(static_cast<std::size_t>(w));
+  mag_.assign(static_cast<std::size_t>(w), 0);
+  edgeU_.clear();
+  weakU_.clear();
+  rowStart_.assign(static_cast<std::size_t>(h) + 1, 0);
+  weakStart_.assign(static_cast<std::size_t>(h) + 1, 0);
   for (int v = 1; v + 1 < h; ++v) {
-    const std::int16_t* g = grad_.data() + static_cast<std::size_t>(v) * w;
+    const std::uint8_t* r0 = img.row(v - 1) + off;
+    const std::uint8_t* r1 = img.row(v) + off;
+    const std::uint8_t* r2 = img.row(v + 1) + off;
+    int* cs = colSum_.data();
+    int* m = mag_.data();
+    for (int u = 0; u < w; ++u) cs[u] = r0[2 * u] + 2 * r1[2 * u] + r2[2 * u];
+    for (int u = 1; u + 1 < w; ++u) m[u] = std::abs(cs[u + 1] - cs[u - 1]);
     std::uint8_t* c = cls_.data() + static_cast<std::size_t>(v) * w;
-    for (int u = 2; u + 2 < w; ++u) {
-      const int m = std::abs(g[u]);
-      if (m >= thrWeak && m >= std::abs(g[u - 1]) && m > std::abs(g[u + 1])) c[u] |= m >= thr ? kEdge | kWeak : kWeak;
-    }
+    rowStart_[static_cast<std::size_t>(v)] = static_cast<int>(edgeU_.size());
+    weakStart_[static_cast<std::size_t>(v)] = static_cast<int>(weakU_.size());
+    for (int u = 2; u + 2 < w; ++u)
+      if (m[u] >= thrWeak && m[u] >= m[u - 1] && m[u] > m[u + 1]) {
+        weakU_.push_back(u);  // every weak point (strong ones too), for the partner lines
+        if (m[u] >= thr) {
+          c[u] |= kEdge | kWeak;
+          edgeU_.push_back(u);  // the strong points of each row, left to right, for the chains
+        } else {
+          c[u] |= kWeak;
+        }
+      }
   }
+  rowStart_[static_cast<std::size_t>(h - 1)] = static_cast<int>(edgeU_.size());
+  weakStart_[static_cast<std::size_t>(h - 1)] = static_cast<int>(weakU_.size());
   // 4. Chains: link edge points from row to row.
   all_.clear();
   lastChain_.assign(w, -1);
   lastRow_.assign(w, -1000);
   for (int v = 1; v + 1 < h; ++v) {
-    const std::uint8_t* c = cls_.data() + static_cast<std::size_t>(v) * w;
-    for (int u = 2; u + 2 < w; ++u) {
-      if (!(c[u] & kEdge)) continue;
+    for (int k = rowStart_[static_cast<std::size_t>(v)]; k < rowStart_[static_cast<std::size_t>(v) + 1]; ++k) {
+      const int u = edgeU_[static_cast<std::size_t>(k)];
       int best = -1, bestCol = -1, bestRow = -1000;
       for (int du : {0, -1, 1}) {
         const int x = u + du, id = lastChain_[x];
@@ -285,11 +308,15 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
     // A slanted line or a ball near the camera can stop that scan early: the highest start of
     // gapRows rows at least three quarters field is taken instead when the rows between the two are
     // mostly (60 %) field.
+    // (The window of rows v .. v + gapRows - 1 slides down from the top: the first that qualifies.)
     int inWindow = 0, high = h;
-    for (int v = h - 1; v >= std::max(0, h - gapRows); --v) inWindow += field(u, v);
-    for (int v = h - gapRows; v >= 0; --v) {
-      if (4 * inWindow >= 3 * gapRows && field(u, v)) high = v;
-      if (v > 0) inWindow += field(u, v - 1) - field(u, v - 1 + gapRows);
+    for (int v = 0; v < std::min(h, gapRows); ++v) inWindow += field(u, v);
+    for (int v = 0; v <= h - gapRows; ++v) {
+      if (4 * inWindow >= 3 * gapRows && field(u, v)) {
+        high = v;
+        break;
+      }
+      if (v + gapRows < h) inWindow += field(u, v + gapRows) - field(u, v);
     }
     if (high < top && top < h) {
       int f = 0;
@@ -458,8 +485,38 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
     }
     candidates_.push_back(c);
   };
-  for (const Chain& A : chains_)
-    for (const Chain& B : chains_) pairUp(A, B);
+  // Every pair of chains, A as the left edge, in the chains' order; only the pairs whose widths can
+  // lie in [minW, maxW] somewhere on their rows and of which one chain rises are passed on (pairUp
+  // rejects all others before it records anything, so this changes no result). A chain's column lies
+  // between its end columns lo and hi; chains are sorted by lo, and those within reach are taken in
+  // their own order.
+  const std::size_t nc = chains_.size();
+  lo_.resize(nc);
+  hi_.resize(nc);
+  rising_.resize(nc);
+  order_.resize(nc);
+  double maxSpan = 0;
+  for (std::size_t i = 0; i < nc; ++i) {
+    const Chain& c = chains_[i];
+    lo_[i] = std::min(c.at(c.v0), c.at(c.v1));
+    hi_[i] = std::max(c.at(c.v0), c.at(c.v1));
+    maxSpan = std::max(maxSpan, hi_[i] - lo_[i]);
+    rising_[i] = rises(c);
+    order_[i] = static_cast<int>(i);
+  }
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return lo_[a] < lo_[b]; });
+  for (std::size_t i = 0; i < nc; ++i) {
+    // B.hi - A.lo >= minW and B.lo - A.hi <= maxW; B.hi <= B.lo + maxSpan.
+    const double from = lo_[i] + minW - maxSpan - 1e-9, to = hi_[i] + maxW + 1e-9;
+    auto first = std::lower_bound(order_.begin(), order_.end(), from, [&](int k, double x) { return lo_[k] < x; });
+    window_.clear();
+    for (auto it = first; it != order_.end() && lo_[*it] <= to; ++it) {
+      const int k = *it;
+      if ((rising_[i] || rising_[k]) && hi_[k] - lo_[i] >= minW - 1e-9) window_.push_back(k);
+    }
+    std::sort(window_.begin(), window_.end());
+    for (int k : window_) pairUp(chains_[i], chains_[static_cast<std::size_t>(k)]);
+  }
   // A post's second edge may be weak over most of its height: a white post in front of a white wall
   // or a window differs from it by a few code values only, and where the background changes (a wall's
   // dark skirting, a door) the edge vanishes or changes polarity. A straight edge is found by its
@@ -474,13 +531,22 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
     for (int s : {1, -1}) {
       support_.assign(static_cast<std::size_t>(dMax) + 2, 0);
       for (int v = A.v0; v <= A.v1; ++v) {
+        // Support at distance d: a weak point in columns x - 1 .. x + 1 of x = x0 + s d, for d
+        // while 1 <= x <= w - 2. Read from the row's sorted weak points: each column x within one
+        // of a weak point counts once.
         const int x0 = roundi(A.at(v));
-        const std::uint8_t* c = cls_.data() + static_cast<std::size_t>(v) * w;
-        for (int d = dMin; d <= dMax; ++d) {
-          const int x = x0 + s * d;
-          if (x < 1 || x + 1 >= w) break;
-          support_[d] += ((c[x - 1] | c[x] | c[x + 1]) & kWeak) != 0;
-        }
+        const int dEnd = std::min(dMax, s > 0 ? w - 2 - x0 : x0 - 1);
+        if (dEnd < dMin || (s > 0 ? x0 + dMin < 1 : x0 - dMin > w - 2)) continue;
+        const int lo = s > 0 ? x0 + dMin : x0 - dEnd, hi = s > 0 ? x0 + dEnd : x0 - dMin;
+        const int* p1 = weakU_.data() + weakStart_[static_cast<std::size_t>(v) + 1];
+        const int* p0 = weakU_.data() + weakStart_[static_cast<std::size_t>(v)];
+        const int* p = std::lower_bound(p0, p1, lo - 1);
+        int last = lo - 1;
+        for (; p != p1 && *p <= hi + 1; ++p)
+          for (int x = std::max(*p - 1, last + 1); x <= std::min(*p + 1, hi); ++x) {
+            ++support_[static_cast<std::size_t>(s * (x - x0))];
+            last = x;
+          }
       }
       int taken = 0;
       for (int d = dMin; d <= dMax && taken < 4; ++d) {

@@ -207,6 +207,35 @@ TEST(WhitePosts, GoalModeReportsThePostAndItsGroundPoint) {
   EXPECT_EQ(r.basePoints[0].below, GoalBasePoint::Below::Green);
 }
 
+// The detector keeps its buffers from frame to frame (rows of weak-edge neighbourhoods computed
+// only where a chain needs them, per-row gradients): a smaller frame in between, and the same frame
+// again, give the same posts as the first call.
+TEST(WhitePosts, ReusedBuffersGiveTheSameResultAcrossFrameSizes) {
+  const Image img = drawnFrame();
+  Image small(320, 240);
+  fill(small, 0, 0, 320, 120, 90, 128, 128);
+  fill(small, 0, 120, 320, 240, 100, 100, 110);
+  fill(small, 150, 20, 158, 130, 190, 127, 127);
+  WhitePostDetector det;
+  const std::vector<WhitePost> first = det.detect(img.view());
+  ASSERT_EQ(first.size(), 1u);
+  det.detect(small.view());
+  EXPECT_EQ(det.boundary().size(), 320u);
+  const std::vector<WhitePost> again = det.detect(img.view());
+  ASSERT_EQ(again.size(), first.size());
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(again[i].uBase, first[i].uBase);
+    EXPECT_EQ(again[i].vBase, first[i].vBase);
+    EXPECT_EQ(again[i].width, first[i].width);
+    EXPECT_EQ(again[i].vTop, first[i].vTop);
+    EXPECT_EQ(again[i].score, first[i].score);
+  }
+  WhitePostDetector fresh;
+  fresh.detect(img.view());
+  EXPECT_EQ(det.candidates().size(), fresh.candidates().size());
+  EXPECT_EQ(det.chains().size(), fresh.chains().size());
+}
+
 TEST(WhitePosts, NoFieldColourGivesNothing) {
   Image img(320, 240);
   fill(img, 0, 0, 320, 240, 120, 128, 128);
