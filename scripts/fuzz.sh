@@ -29,9 +29,15 @@ for src in fuzz/*_fuzz.cpp; do
   mkdir -p "$OUT/corpus/$name"
   names+=("$name")
 done
+# Wait for every build, so that no compiler is left running when one of them fails.
+build_failed=0
 for pid in "${builds[@]}"; do
-  wait "$pid" || { echo "fuzz.sh: a build failed (compiler output above)"; exit 1; }
+  wait "$pid" || build_failed=1
 done
+if [ "$build_failed" -ne 0 ]; then
+  echo "fuzz.sh: a build failed (compiler output above)"
+  exit 1
+fi
 rm -rf "$OUT/seeds" && mkdir -p "$OUT/seeds/log_reader_fuzz" "$OUT/seeds/log_codec_fuzz"
 "$OUT/seed_log" "$OUT/seeds/log_reader_fuzz/raw.nklog" 0
 "$OUT/seed_log" "$OUT/seeds/log_reader_fuzz/compressed.nklog" 1
