@@ -15,7 +15,10 @@
 // 4. Body: from the region, the robot's white body is followed down to the first green (the foot
 //    point, projected on the ground) and up to its top; the bounding box covers body and markers.
 //    A region that reaches the image bottom with no green below is the camera robot's own body
-//    (the 2009 log's red foot) and is dropped, as are candidates whose foot is not on the ground.
+//    (the 2009 log's red foot) and is dropped, as are candidates whose foot is not on the ground,
+//    those whose markers come down to within their own height of the foot (markers are worn on the
+//    torso and arms), and red regions with more orange around them than their own area. In the 2009
+//    log the last two are the orange ball's shaded side, which the LUT calls red.
 // 5. Features (RobotFeatures) of the marker region, in square units (the pixel aspect is taken out):
 //    area, perimeter (outer borders), centroid, aspect of the bounding box, circularity 4 pi A / P^2,
 //    density (area over box area), principal axis (central moments) and its elongation, the area
@@ -49,11 +52,14 @@ struct RobotConfig {
   int joinMargin_px = 6;       // ... plus this (at least the scanline spacing)
   double windowFactor = 0.75;  // the classified window: the candidate box grown by this times its size
   int windowMargin_px = 8;
-  int minComponentPixels = 12;   // team-colour components below this are noise
-  int minRegionPixels = 30;      // candidates with fewer marker pixels are dropped
-  int maxWindowPixels = 160000;  // buffer size; larger windows are cropped around the region's centre
-  int greenRun = 3;              // green samples that end the body at the foot
-  int maxBodyGapPx = 3;          // rows of other classes allowed inside the white body
+  int minComponentPixels = 12;    // team-colour components below this are noise
+  int minRegionPixels = 30;       // candidates with fewer marker pixels are dropped
+  int maxWindowPixels = 160000;   // buffer size; larger windows are cropped around the region's centre
+  int greenRun = 3;               // green samples that end the body at the foot
+  int maxBodyGapPx = 3;           // rows of other classes allowed inside the white body
+  double markerLiftFactor = 1.0;  // rows between a marker region and its foot: at least this times its height
+  double ballSideOrangeRatio =
+      1.0;  // red regions with this many times their pixels of orange around them are the ball (0: off)
   int maxCandidates = 16;
   int maxSeeds = 512;                    // seed boxes kept (runs beyond are ignored)
   int seedRowStep = 4, seedColStep = 2;  // probe rows above the field boundary (0 = none)
@@ -133,8 +139,9 @@ class RobotDetector {
   int find(int i);
   RobotConfig cfg_;
   std::vector<Box> boxes_;
-  std::vector<std::uint8_t> window_;  // the kept components' mask, with a 1-pixel border of zeros
-  std::vector<std::uint8_t> row_;     // one classified row
+  std::vector<std::uint8_t> window_;   // the kept components' mask, with a 1-pixel border of zeros
+  std::vector<std::uint8_t> row_;      // one classified row (the probe rows)
+  std::vector<std::uint8_t> classes_;  // the candidate window's classified rows
   std::vector<WinRun> runs_;
   std::vector<Comp> comps_;
   std::vector<int> compOf_;  // root run -> component index

@@ -192,6 +192,22 @@ namespace {
 color::ClassMask bitOf(scan::ClassIndex c) {
   return c == 0 ? color::ClassMask{0} : static_cast<color::ClassMask>(1u << (c - 1));
 }
+
+// Pixels of class `cls` in c[0 .. n) (class indices, or with kMask class masks whose index is
+// lut.indexOfMask), skipping eight at a time where none has the class's bit.
+template <bool kMask>
+int countClass(const std::uint8_t* c, int n, const color::Classifier& lut, scan::ClassIndex cls) {
+  const std::uint64_t bits = 0x0101010101010101ull * bitOf(cls);
+  int count = 0, u = 0;
+  if (kMask)
+    for (std::uint64_t w; u + 8 <= n; u += 8) {
+      std::memcpy(&w, c + u, 8);
+      if (!(w & bits)) continue;
+      for (int k = 0; k < 8; ++k) count += lut.indexOfMask(c[u + k]) == cls;
+    }
+  for (; u < n; ++u) count += kMask ? lut.indexOfMask(c[u]) == cls : c[u] == cls;
+  return count;
+}
 }  // namespace
 
 // The runs of class `cls` in one window row c[0 .. ww) (class indices, or with kMask class masks whose
@@ -255,17 +271,20 @@ bool RobotDetector::grow(const FrameContext& ctx, const color::BitLut* bit, cons
   // Team-colour runs of each window row (the row classified through the LUT's row fast path, from the
   // macropixel that holds u0), 8-connected to the runs of the row above.
   const int ua = u0 & ~1, classified = std::min(W - ua, (u1 - ua + 2) & ~1);
-  if (row_.size() < static_cast<std::size_t>(classified)) row_.resize(static_cast<std::size_t>(classified));
+  // The window's rows are kept (row v at v * classified) for the orange count below.
+  const std::size_t keep = static_cast<std::size_t>(classified) * static_cast<std::size_t>(wh);
+  if (classes_.size() < keep) classes_.resize(keep);
   runs_.clear();
   int prevFirst = 0, prevEnd = 0;
   for (int v = 0; v < wh; ++v) {
     const std::uint8_t* row = img.row(v0 + v) + 2 * ua;
-    const std::uint8_t* c = row_.data() + (u0 - ua);
+    std::uint8_t* out = classes_.data() + static_cast<std::ptrdiff_t>(v) * classified;
+    const std::uint8_t* c = out + (u0 - ua);
     if (bit) {
-      bit->classifyRow(row, classified, img.format, row_.data(), color::ClassOutput::Mask);
+      bit->classifyRow(row, classified, img.format, out, color::ClassOutput::Mask);
       rowRuns<true>(c, ww, v, lut, b.cls, prevFirst, prevEnd);
     } else {
-      lut.classifyRow(row, classified, img.format, row_.data());
+      lut.classifyRow(row, classified, img.format, out);
       rowRuns<false>(c, ww, v, lut, b.cls, prevFirst, prevEnd);
     }
   }
@@ -309,6 +328,19 @@ bool RobotDetector::grow(const FrameContext& ctx, const color::BitLut* bit, cons
     rv1 = std::max(rv1, v0 + run.row);
   }
   if (m0 < cfg_.minRegionPixels) return false;
+  // The orange ball's shaded side is partly red in the LUT (2009 log): a red region with more orange
+  // than itself around it (its box grown by half its size, within the window) is that, not a marker.
+  if (b.cls == ctx.ids.red && ctx.ids.orange != 0 && cfg_.ballSideOrangeRatio > 0) {
+    const int gu2 = (ru1 - ru0 + 1) / 2 + 1, gv2 = (rv1 - rv0 + 1) / 2 + 1;
+    const int ob0 = std::max(u0, ru0 - gu2), ob1 = std::min(u1, ru1 + gu2);
+    long orange = 0;
+    for (int v = std::max(v0, rv0 - gv2); v <= std::min(v1, rv1 + gv2); ++v) {
+      const std::uint8_t* c = classes_.data() + static_cast<std::ptrdiff_t>(v - v0) * classified + (ob0 - ua);
+      orange += bit ? countClass<true>(c, ob1 - ob0 + 1, lut, ctx.ids.orange)
+                    : countClass<false>(c, ob1 - ob0 + 1, lut, ctx.ids.orange);
+    }
+    if (orange >= cfg_.ballSideOrangeRatio * m0) return false;
+  }
   const double mx = sx / m0, my = sy / m0;
   const double cu = u0 + mx, cvs = v0 * pa + my;  // cvs in square units
   const double m20 = sxx - m0 * mx * mx, m02 = syy - m0 * my * my, m11 = sxy - m0 * mx * my;
@@ -391,6 +423,11 @@ bool RobotDetector::grow(const FrameContext& ctx, const color::BitLut* bit, cons
   }
   out.footFound = foot >= 0;
   if (!out.footFound && rv1 >= H - 2) return false;  // the camera robot's own body
+  // Team markers are worn on the torso or the arms, higher above the ground than they are tall (a Nao
+  // is 0.58 m high and its hips are at about half of that): a region that comes down to within its
+  // own height of its foot lies on the ground. In the 2009 log that is the orange ball's shaded side,
+  // which the LUT calls red.
+  if (out.footFound && foot - rv1 - 1 < cfg_.markerLiftFactor * (rv1 - rv0 + 1)) return false;
   int top = rv0;
   for (int v = rv0 - 1, gap = 0; v >= 0; --v) {
     if (body(clsAt(ucen, v))) {
