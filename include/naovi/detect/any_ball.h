@@ -53,8 +53,9 @@
 //      spanning more than half a turn, RMS within 8 % of the radius), with at least two patches and the
 //      pattern inside the circle. They reach balls that are one region with a robot or cut and merged;
 //      they score half a region's score, and a region confirmed by such a ring gets the ring's score
-//      added. A region with no such patch inside it scores half (its dark share may be the grey
-//      shading of a robot's foot, not the ball's black).
+//      added. A region with no such patch on it scores half (its dark share may be the grey
+//      shading of a robot's foot, not the ball's black), and is rejected when the band directly
+//      above it is mostly not field colour (`maxStructureAbove`: a robot's foot under its shin).
 // Size for the row: with a camera in the context, the radius must lie within a factor `sizeTolerance`
 // of the radius a 0.10 m ball has at that image point (pinhole model); without one (the labelled modern
 // images have no camera pose), the field boundary bounds the horizon from below (the horizon lies above
@@ -97,6 +98,10 @@ struct AnyBallConfig {
   double darkLevel = 0.5;            // dark: luma below this times the region's bright level
   double brightLevel = 0.75;         // bright: luma above this times it
   double minDarkShare = 0.04, maxDarkShare = 0.6, minBrightShare = 0.2;
+  // With darkPatches: a region without a black patch of its own is rejected when more than this share
+  // of the band directly above it (its middle half wide, one to two radii above its centre) is not
+  // field colour: a robot's foot under its leg (1 = off).
+  double maxStructureAbove = 0.5;
   // Without a camera: minimum radius per row below the field boundary. R / (H - R) = 0.05 / 0.45 for a
   // V6 top camera at about 0.5 m, halved for the slack between boundary and horizon, pitch and blur.
   double minRadiusPerRow = 0.055;

@@ -169,13 +169,32 @@ void refineFieldLocally(const cv::Mat& u, const cv::Mat& v, cv::Mat& green, cons
     }
   }
 }
+// The share of pixels that are not field colour in the band directly above a region centred at
+// (cx, cy) with radius r (working grid): columns cx - r / 2 .. cx + r / 2, rows cy - 2 r .. cy - r - 1,
+// clipped to the image (0 when the band lies outside it). Above the field boundary nothing is field
+// colour but what has its colour.
+double nonFieldShare(const cv::Mat& green, double cx, double cy, double r) {
+  const int x0 = std::max(0, static_cast<int>(std::lround(cx - r / 2))),
+            x1 = std::min(green.cols - 1, static_cast<int>(std::lround(cx + r / 2)));
+  const int y0 = std::max(0, static_cast<int>(std::lround(cy - 2 * r))),
+            y1 = std::min(green.rows - 1, static_cast<int>(std::lround(cy - r)) - 1);
+  long n = 0, other = 0;
+  for (int y = y0; y <= y1; ++y) {
+    const std::uint8_t* pg = green.ptr<std::uint8_t>(y);
+    for (int x = x0; x <= x1; ++x) {
+      ++n;
+      other += pg[x] == 0;
+    }
+  }
+  return n ? static_cast<double>(other) / n : 0;
+}
 }  // namespace
 
 struct AnyBallDetector::Work {
-  cv::Mat y, u, v;     // working planes (8U)
-  cv::Mat green;       // 255 where field colour
-  cv::Mat cand;        // 255 where not field colour on the field
-  cv::Mat dist, dmax;  // distance transform and its 3 x 3 maximum
+  cv::Mat y, u, v;  // working planes (8U)
+  cv::Mat green;    // 255 where field colour
+  cv::Mat cand;     // 255 where not field colour on the field
+  cv::Mat dist;     // distance transform (with a border of one pixel)
   cv::Mat roi, tmp, labels, stats, centroids;
   cv::Mat openKernel;
   std::vector<int> boundary, envelope, splitScore, splitBest, hull;
@@ -183,7 +202,7 @@ struct AnyBallDetector::Work {
   std::vector<std::vector<cv::Point>> contours;
   std::vector<int> hist;
   std::vector<std::int64_t> localSums;
-  std::vector<int> localMean;
+  std::vector<int> localMean, holeArea;
   anyball::PatchScratch patch;
   std::vector<anyball::PatchBall> patchBalls;
 };
@@ -231,7 +250,16 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     const std::uint8_t* src = img.row(r * sv + sv / 2);
     const bool yuyv = img.format == PixelFormat::YUYV;
     const int oy = yuyv ? 0 : 1, ou = yuyv ? 1 : 0, ov = yuyv ? 3 : 2;
-    for (int c = 0; c < W; ++c) {
+    int c = 0;
+    if (su == 1)  // every pixel: two at a time, sharing their macropixel's chroma
+      for (; c + 1 < W; c += 2) {
+        const std::uint8_t* m = src + 2 * c;
+        py[c] = m[oy];
+        py[c + 1] = m[oy + 2];
+        pu[c] = pu[c + 1] = m[ou];
+        pv[c] = pv[c + 1] = m[ov];
+      }
+    for (; c < W; ++c) {
       const int u = c * su + su / 2;
       py[c] = src[2 * u + oy];
       pu[c] = src[4 * (u / 2) + ou];
@@ -288,8 +316,12 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     // max(greenChromaRadius, greenSigmas chroma spreads) of the mean, luma within greenSigmas luma
     // spreads of the median (the white of a ball or a line may have the field's chroma under a tinted
     // white balance, never its brightness).
-    const double pu0 = bu * 4 + 2, pv0 = bv * 4 + 2, r0 = cfg_.greenChromaRadius;
-    double su0 = 0, sv0 = 0, scc = 0;
+    const int pu0 = bu * 4 + 2, pv0 = bv * 4 + 2;
+    const double r0 = cfg_.greenChromaRadius;
+    // An integer d2 is <= r0^2 exactly when it is <= r02 (d2 is at most 2 * 255^2).
+    const int r02 = static_cast<int>(std::floor(std::min(r0 * r0, 200000.0)));
+    // Integer sums (exact): the chroma offsets from the peak are integers.
+    std::int64_t su0 = 0, sv0 = 0, scc = 0;
     long n = 0;
     int yh[256] = {0};
     for (int r = H / 3; r < H; ++r) {
@@ -297,12 +329,13 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       const std::uint8_t* pu = w.u.ptr<std::uint8_t>(r);
       const std::uint8_t* pv = w.v.ptr<std::uint8_t>(r);
       for (int c = 0; c < W; ++c) {
-        const double du = pu[c] - pu0, dv = pv[c] - pv0;
-        if (py[c] <= 24 || py[c] >= 235 || du * du + dv * dv > r0 * r0) continue;
+        if (py[c] <= 24 || py[c] >= 235) continue;
+        const int du = pu[c] - pu0, dv = pv[c] - pv0, d2 = du * du + dv * dv;
+        if (d2 > r02) continue;
         ++yh[py[c]];
         su0 += du;
         sv0 += dv;
-        scc += du * du + dv * dv;
+        scc += d2;
         ++n;
       }
     }
@@ -318,27 +351,50 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       status_ = "no field colour (no greenish chroma peak)";
       return false;
     }
-    const double mu = su0 / n, mv = sv0 / n;
+    const double mu = static_cast<double>(su0) / n, mv = static_cast<double>(sv0) / n;
     const double cu = pu0 + mu, cv0 = pv0 + mv;
     if (cv0 >= 127) {  // the carpet is green: less red than neutral grey, however the white balance tints it
       status_ = "no field colour (the dominant chroma is not greenish)";
       return false;
     }
-    const double sdC = std::sqrt(std::max(0.0, scc / n - mu * mu - mv * mv));
+    const double sdC = std::sqrt(std::max(0.0, static_cast<double>(scc) / n - mu * mu - mv * mv));
     const int my = quantile(yh, n, 0.5);
     int dh[256] = {0};
     for (int i = 0; i < 256; ++i) dh[std::abs(i - my)] += yh[i];
     const double sdY = std::max(2.0, 1.4826 * quantile(dh, n, 0.5));
     const double radius = std::max(cfg_.greenChromaRadius, cfg_.greenSigmas * sdC);
     const double r2 = radius * radius, ylo = my - cfg_.greenSigmas * sdY, yhi = my + cfg_.greenSigmas * sdY;
+    // The same test per pixel as (du^2 + dv^2 <= r2, luma in [ylo, yhi], above 24), tabulated: per U
+    // value the interval of V values inside the chroma disc (found with that very expression, so the
+    // class is the same), the luma limits rounded inwards to integers.
+    int vlo[256], vhi[256];
+    for (int a = 0; a < 256; ++a) {
+      const double du = a - cu;
+      auto inside = [&](int b) {
+        const double dv = b - cv0;
+        return du * du + dv * dv <= r2;
+      };
+      int lo = 256, hi = -1;
+      if (r2 - du * du >= 0) {
+        const double h = std::sqrt(r2 - du * du);
+        lo = std::max(0, static_cast<int>(std::ceil(cv0 - h)) - 1);
+        hi = std::min(255, static_cast<int>(std::floor(cv0 + h)) + 1);
+        while (lo <= hi && !inside(lo)) ++lo;
+        while (hi >= lo && !inside(hi)) --hi;
+      }
+      vlo[a] = lo;
+      vhi[a] = hi;
+    }
+    const int yl = std::max(25, static_cast<int>(std::ceil(ylo))),
+              yu = std::min(255, static_cast<int>(std::floor(yhi)));
     for (int r = 0; r < H; ++r) {
       std::uint8_t* pg = w.green.ptr<std::uint8_t>(r);
       const std::uint8_t* py = w.y.ptr<std::uint8_t>(r);
       const std::uint8_t* pu = w.u.ptr<std::uint8_t>(r);
       const std::uint8_t* pv = w.v.ptr<std::uint8_t>(r);
       for (int c = 0; c < W; ++c) {
-        const double du = pu[c] - cu, dv = pv[c] - cv0;
-        pg[c] = py[c] > 24 && py[c] >= ylo && py[c] <= yhi && du * du + dv * dv <= r2 ? 255 : 0;
+        const int a = pu[c], b = pv[c], l = py[c];
+        pg[c] = l >= yl && l <= yu && b >= vlo[a] && b <= vhi[a] ? 255 : 0;
       }
     }
   }
@@ -397,14 +453,26 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
   if (top < H) {
     const int HS = H - top;
     cv::bitwise_not(w.cand.rowRange(top, H), w.tmp);
-    const int nh = cv::connectedComponentsWithStats(w.tmp, w.labels, w.stats, w.centroids, 4, CV_32S);
-    std::vector<std::uint8_t> fill(static_cast<std::size_t>(nh), 0);
-    for (int k = 1; k < nh; ++k) {
-      const int x = w.stats.at<int>(k, cv::CC_STAT_LEFT), y = w.stats.at<int>(k, cv::CC_STAT_TOP);
-      const int bw = w.stats.at<int>(k, cv::CC_STAT_WIDTH), bh = w.stats.at<int>(k, cv::CC_STAT_HEIGHT);
-      fill[k] = x > 0 && y > 0 && x + bw < W && y + bh < HS &&
-                w.stats.at<int>(k, cv::CC_STAT_AREA) <= 0.25 * cfg_.maxAreaFraction * W * H;
+    // Labels only (no OpenCV statistics: their centroid sums cost more than the labelling); the
+    // area per label and whether it touches the border of the labelled rows, counted here.
+    const int nh = cv::connectedComponents(w.tmp, w.labels, 4, CV_32S);
+    std::vector<int>& area = w.holeArea;
+    area.assign(static_cast<std::size_t>(nh), 0);
+    for (int r = 0; r < HS; ++r) {
+      const int* pl = w.labels.ptr<int>(r);
+      for (int c = 0; c < W; ++c) ++area[static_cast<std::size_t>(pl[c])];
     }
+    auto border = [&](int r, int c) { area[static_cast<std::size_t>(w.labels.at<int>(r, c))] = -1; };
+    for (int c = 0; c < W; ++c) {
+      border(0, c);
+      border(HS - 1, c);
+    }
+    for (int r = 0; r < HS; ++r) {
+      border(r, 0);
+      border(r, W - 1);
+    }
+    std::vector<std::uint8_t> fill(static_cast<std::size_t>(nh), 0);
+    for (int k = 1; k < nh; ++k) fill[k] = area[k] >= 0 && area[k] <= 0.25 * cfg_.maxAreaFraction * W * H;
     for (int r = 0; r < HS; ++r) {
       std::uint8_t* pc = w.cand.ptr<std::uint8_t>(r + top);
       const int* pl = w.labels.ptr<int>(r);
@@ -416,14 +484,22 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
   // that a ball cut by the border keeps its radius).
   cv::copyMakeBorder(w.cand, w.tmp, 1, 1, 1, 1, cv::BORDER_REPLICATE);
   cv::distanceTransform(w.tmp, w.dist, cv::DIST_L2, cv::DIST_MASK_5);
-  w.dist = w.dist(cv::Rect(1, 1, W, H)).clone();
-  cv::dilate(w.dist, w.dmax, cv::Mat());
+  // Local maxima: at least minRadius and not below any of the 8 neighbours inside the image (a
+  // 3 x 3 dilation's test, only where it can matter).
+  const cv::Mat dist = w.dist(cv::Rect(1, 1, W, H));
   w.peaks.clear();
   for (int r = 0; r < H; ++r) {
-    const float* pd = w.dist.ptr<float>(r);
-    const float* pm = w.dmax.ptr<float>(r);
-    for (int c = 0; c < W; ++c)
-      if (pd[c] >= cfg_.minRadius && pd[c] >= pm[c]) w.peaks.push_back({pd[c], c, r});
+    const float* pd = dist.ptr<float>(r);
+    const float* up = r > 0 ? dist.ptr<float>(r - 1) : nullptr;
+    const float* dn = r + 1 < H ? dist.ptr<float>(r + 1) : nullptr;
+    for (int c = 0; c < W; ++c) {
+      const float d = pd[c];
+      if (!(d >= cfg_.minRadius)) continue;
+      const int c0 = std::max(0, c - 1), c1 = std::min(W - 1, c + 1);
+      bool peak = true;
+      for (int k = c0; k <= c1 && peak; ++k) peak = pd[k] <= d && (!up || up[k] <= d) && (!dn || dn[k] <= d);
+      if (peak) w.peaks.push_back({d, c, r});
+    }
   }
   std::stable_sort(w.peaks.begin(), w.peaks.end(), [](const Peak& a, const Peak& b) { return a.r > b.r; });
   const double fieldY = cv::mean(w.y, w.green)[0];
@@ -492,8 +568,18 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     else
       kept.push_back(c);  // x0, y0 hold the peak until classified
   }
+  // 6a. The modern ball's black patches and the rings around them (any_ball_patches.h), before the
+  // regions: a region's own black patches are those whose centre lies on it (step 5).
+  w.patchBalls.clear();
+  w.patch.patches.clear();
+  if (cfg_.darkPatches) {
+    anyball::PatchConfig pc;
+    pc.maxBallRadius = std::sqrt(cfg_.maxAreaFraction * W * H / kPi);
+    anyball::findPatchBalls(w.y, w.green, w.envelope, fieldY, pc, w.patch, w.patchBalls);
+  }
   // 5. Each kept disc's region, opened at its own scale.
   std::vector<AnyBallCandidate> classified;
+  std::vector<std::uint8_t> ownPatch;  // per region: a black patch's centre lies on it
   classified.reserve(kept.size());
   for (AnyBallCandidate c : kept) {
     const int R = static_cast<int>(std::ceil(3 * c.discRadius)) + 4;
@@ -532,6 +618,7 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     if (lab <= 0 || lab >= n) {
       c.rejected = "opened away";
       classified.push_back(c);
+      ownPatch.push_back(0);
       continue;
     }
     const int x = w.stats.at<int>(lab, cv::CC_STAT_LEFT), y = w.stats.at<int>(lab, cv::CC_STAT_TOP);
@@ -630,16 +717,20 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
     if (!c.rejected)  // a cut ball's aspect is that of its visible part
       c.score = std::min(1.0, c.circularity) * std::min(1.0, c.density / 0.785) * c.fieldAround /
                 (c.cut ? 1.0 : std::max(1.0, c.aspect));
+    // Its own black patches: a patch whose centre lies on the region (not one of a ball beside it).
+    bool own = false;
+    for (const cv::Point2d& pt : w.patch.patches) {
+      const int lx = static_cast<int>(pt.x + 0.5) - box.x, ly = static_cast<int>(pt.y + 0.5) - box.y;
+      if (lx < 0 || ly < 0 || lx >= box.width || ly >= box.height) continue;
+      own = own || w.labels.at<int>(std::min(w.roi.rows - 1, ly / q), std::min(w.roi.cols - 1, lx / q)) == lab;
+    }
     classified.push_back(c);
+    ownPatch.push_back(own);
   }
   // 6. The modern ball's black patches and the ring around them (any_ball_patches.h): balls the
   // regions cannot isolate. Scored below the regions (half), so that they add balls rather than
   // replace them.
   if (cfg_.darkPatches) {
-    w.patchBalls.clear();
-    anyball::PatchConfig pc;
-    pc.maxBallRadius = std::sqrt(cfg_.maxAreaFraction * W * H / kPi);
-    anyball::findPatchBalls(w.y, w.green, w.envelope, fieldY, pc, w.patch, w.patchBalls);
     for (const anyball::PatchBall& b : w.patchBalls) {
       AnyBallCandidate c;
       c.u = (b.x + 0.5) * su;
@@ -672,10 +763,20 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       if (c.rejected) continue;
       // A region without a black patch of its own (a dark blob ringed by white, step 6) scores half:
       // its dark share may be grey shading, the creases of a robot's foot.
-      bool patch = false;
-      for (const cv::Point2d& q : w.patch.patches)
-        patch = patch || std::hypot(q.x + 0.5 - c.u / su, (q.y + 0.5 - c.v / sv)) < c.radius / su;
+      const bool patch = ownPatch[i] != 0;
       if (!patch) c.score *= 0.5;
+      // A region without a black patch that hangs under a structure that is not field (the band
+      // directly above it, its middle half wide and from one to two radii above its centre, mostly not
+      // field colour): a robot's foot under its leg. A ball lies on the ground, and what is directly
+      // above it in the image is what lies behind it; a Nao's shin is about as wide as its foot, so it
+      // fills that band above the foot. A ball just in front of a robot's leg has the leg there too,
+      // but is kept when it shows one black patch of its own.
+      if (!patch && cfg_.maxStructureAbove < 1 &&
+          nonFieldShare(w.green, c.u / su, c.v / sv, c.radius / su) > cfg_.maxStructureAbove) {
+        c.rejected = "under a structure that is not field (a robot's foot?)";
+        c.score = 0;
+        continue;
+      }
       double extra = 0;
       for (std::size_t j = nRegions; j < classified.size(); ++j) {
         const AnyBallCandidate& p = classified[j];

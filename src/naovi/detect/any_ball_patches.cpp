@@ -43,12 +43,17 @@ void findPatchBalls(const cv::Mat& y, const cv::Mat& green, const std::vector<in
   for (int r = 0; r < H; ++r) {
     const std::uint8_t* py = y.ptr<std::uint8_t>(r);
     const std::uint8_t* pg = green.ptr<std::uint8_t>(r);
-    for (int c = 0; c < W; ++c)
-      if (pg[c]) {
-        const std::size_t i = static_cast<std::size_t>(r / kCell) * CW + c / kCell;
-        s.cellY[i] += py[c];
-        ++s.cellN[i];
-      }
+    const std::size_t row = static_cast<std::size_t>(r / kCell) * CW;
+    for (int x0 = 0, cx = 0; x0 < W; x0 += kCell, ++cx) {
+      int sum = 0, cnt = 0;  // integers: exact
+      for (int c = x0, x1 = std::min(W, x0 + kCell); c < x1; ++c)
+        if (pg[c]) {
+          sum += py[c];
+          ++cnt;
+        }
+      s.cellY[row + static_cast<std::size_t>(cx)] += sum;
+      s.cellN[row + static_cast<std::size_t>(cx)] += cnt;
+    }
   }
   for (std::size_t i = 0; i < s.cellY.size(); ++i)
     s.cellY[i] = s.cellN[i] >= kCell * kCell / 8 ? s.cellY[i] / s.cellN[i] : fieldY;
@@ -60,14 +65,59 @@ void findPatchBalls(const cv::Mat& y, const cv::Mat& green, const std::vector<in
            std::abs(y.at<std::uint8_t>(r, c) - fieldAt(c, r)) <= cfg.fieldLuma * fieldAt(c, r);
   };
   auto brightT = [&](int c, int r) { return std::min(cfg.brightOfField * fieldAt(c, r), 0.5 * (fieldAt(c, r) + 255)); };
+  // Dark: luma below darkOfField times the cell's field luma, i.e. (for integer luma) below its
+  // ceiling, one integer threshold per cell.
+  s.darkT.resize(s.cellY.size());
+  for (std::size_t i = 0; i < s.cellY.size(); ++i)
+    s.darkT[i] = static_cast<int>(std::ceil(cfg.darkOfField * s.cellY[i]));
   s.dark.create(H, W, CV_8U);
   for (int r = 0; r < H; ++r) {
     const std::uint8_t* py = y.ptr<std::uint8_t>(r);
     std::uint8_t* pd = s.dark.ptr<std::uint8_t>(r);
-    for (int c = 0; c < W; ++c)
-      pd[c] = r >= envelope[static_cast<std::size_t>(c)] && py[c] < cfg.darkOfField * fieldAt(c, r) ? 255 : 0;
+    const std::size_t row = static_cast<std::size_t>(r / kCell) * CW;
+    for (int x0 = 0, cx = 0; x0 < W; x0 += kCell, ++cx) {
+      const int t = s.darkT[row + static_cast<std::size_t>(cx)];
+      for (int c = x0, x1 = std::min(W, x0 + kCell); c < x1; ++c)
+        pd[c] = r >= envelope[static_cast<std::size_t>(c)] && py[c] < t ? 255 : 0;
+    }
   }
-  const int n = cv::connectedComponentsWithStats(s.dark, s.labels, s.stats, s.centroids, 8, CV_32S);
+  // Labels only, then the statistics of the (sparse) dark components counted here, in OpenCV's
+  // layout (area, box, centroid from integer sums: the same values, a fraction of the cost).
+  const int n = cv::connectedComponents(s.dark, s.labels, 8, CV_32S);
+  s.stats.create(n, cv::CC_STAT_MAX, CV_32S);
+  s.centroids.create(n, 2, CV_64F);
+  s.sums.assign(2 * static_cast<std::size_t>(n), 0);
+  for (int k = 0; k < n; ++k) {
+    int* st = s.stats.ptr<int>(k);
+    st[cv::CC_STAT_LEFT] = W;
+    st[cv::CC_STAT_TOP] = H;
+    st[cv::CC_STAT_WIDTH] = -1;  // the right and bottom edges until the end
+    st[cv::CC_STAT_HEIGHT] = -1;
+    st[cv::CC_STAT_AREA] = 0;
+  }
+  for (int r = 0; r < H; ++r) {
+    const int* pl = s.labels.ptr<int>(r);
+    for (int c = 0; c < W; ++c) {
+      const int k = pl[c];
+      if (k == 0) continue;
+      int* st = s.stats.ptr<int>(k);
+      st[cv::CC_STAT_LEFT] = std::min(st[cv::CC_STAT_LEFT], c);
+      st[cv::CC_STAT_TOP] = std::min(st[cv::CC_STAT_TOP], r);
+      st[cv::CC_STAT_WIDTH] = std::max(st[cv::CC_STAT_WIDTH], c);
+      st[cv::CC_STAT_HEIGHT] = std::max(st[cv::CC_STAT_HEIGHT], r);
+      ++st[cv::CC_STAT_AREA];
+      s.sums[2 * static_cast<std::size_t>(k)] += c;
+      s.sums[2 * static_cast<std::size_t>(k) + 1] += r;
+    }
+  }
+  for (int k = 1; k < n; ++k) {
+    int* st = s.stats.ptr<int>(k);
+    st[cv::CC_STAT_WIDTH] -= st[cv::CC_STAT_LEFT] - 1;
+    st[cv::CC_STAT_HEIGHT] -= st[cv::CC_STAT_TOP] - 1;
+    const double a = std::max(1, st[cv::CC_STAT_AREA]);
+    s.centroids.at<double>(k, 0) = static_cast<double>(s.sums[2 * static_cast<std::size_t>(k)]) / a;
+    s.centroids.at<double>(k, 1) = static_cast<double>(s.sums[2 * static_cast<std::size_t>(k) + 1]) / a;
+  }
   const double maxP = cfg.patchOfBall * cfg.maxBallRadius;
   std::vector<Patch> patches;
   for (int k = 1; k < n; ++k) {

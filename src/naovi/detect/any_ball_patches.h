@@ -29,6 +29,7 @@
 // 4. Inside the fitted disc: at most 25 % field, 4-60 % dark and at least 20 % bright pixels.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -56,7 +57,8 @@ struct PatchScratch {
   std::vector<cv::Point2d> patches;  // out: the centroids of the patches that passed step 1 (working grid)
   cv::Mat dark, labels, stats, centroids;
   std::vector<double> cellY;
-  std::vector<int> cellN;
+  std::vector<int> cellN, darkT;
+  std::vector<std::int64_t> sums;  // per dark component: the sums of its columns and rows
 };
 
 // y: luma, green: 255 where field colour, envelope: the field boundary per column (rows above it are not

@@ -70,21 +70,23 @@ TEST(AnyBall, ModernBlackAndWhiteBall) {
   const auto s = modernScores();
   EXPECT_EQ(s[2].tp + s[2].fn, 42);
   // The target is recall 0.7 and precision 0.8; this version reaches the precision but NOT the
-  // recall (measured on all 36: recall 0.619, precision 0.867, 26 of 42 found, 4 false; development
-  // half 0.714 / 0.938, held-out half 0.524 / 0.786; docs/detection.md). The version before (no local
-  // field colour, step 2b) measured 0.571 / 0.889 (24 found, 3 false), the ones before 0.548 / 0.852,
-  // 0.524 / 0.815 and 0.31 / 0.72. The bounds below guard the measured level against regressions
-  // (recall above the version before's 24 of 42). One label file
+  // recall (measured on all 36: recall 0.595, precision 0.926, 25 of 42 found, 2 false; development
+  // half 0.714 / 1.000, held-out half 0.476 / 0.833; docs/detection.md). The version before (no
+  // rejection of a patchless region under a structure that is not field, a robot's foot under its
+  // shin) measured 0.619 / 0.867 (26 found, 4 false): the new rule removed a false positive on each
+  // half and lost one held-out ball. The ones before 0.571 / 0.889, 0.548 / 0.852, 0.524 / 0.815 and
+  // 0.31 / 0.72. The bounds below guard the measured level against regressions (recall: the measured
+  // 25 of 42 minus one ball). One label file
   // (eliza_kickoff_not_facing_natural_light_242_upper) has three robots as class 0 and its ball as
   // class 1: those three "balls" cannot be found. Scored with one percept per frame (the best ball);
-  // scoring every accepted ball (balls()) measured recall 0.619, precision 0.619 (26 found, 16 false).
-  EXPECT_GE(s[2].recall(), 0.59);
+  // scoring every accepted ball (balls()) measured recall 0.595, precision 0.714 (25 found, 10 false).
+  EXPECT_GE(s[2].recall(), 0.57);
   EXPECT_GE(s[2].precision(), 0.8);
   EXPECT_GE(s[1].recall(), 0.35) << "held-out half";
 }
 
-// The target: NOT MET (measured recall 0.619, precision 0.867 on all 36; development half
-// 0.714 / 0.938, held-out half 0.524 / 0.786), so disabled; run with --gtest_also_run_disabled_tests.
+// The target: NOT MET (measured recall 0.595, precision 0.926 on all 36; development half
+// 0.714 / 1.000, held-out half 0.476 / 0.833), so disabled; run with --gtest_also_run_disabled_tests.
 TEST(AnyBall, DISABLED_ModernRecallAtLeast70PercentPrecisionAtLeast80Percent) {
   const auto s = modernScores();
   EXPECT_GE(s[2].recall(), 0.7);
@@ -204,51 +206,80 @@ TEST(AnyBall, SmallPatchesAreGroupedByTheFittedRing) {
   EXPECT_NEAR(p.ball->radius, 30, 0.25 * 30);
 }
 
-// A white disc with grey shading and no black patch (a robot's foot: creases, not the ball's black)
-// is a region that passes, but scores at most half; the black-and-white ball in the open scores more
-// (region and ring).
-TEST(AnyBall, ARegionWithoutABlackPatchScoresHalf) {
-  auto frame = [](bool patches) {
-    Image img(640, 480);
-    std::uint32_t seed = 4242;
-    for (int v = 0; v < 480; ++v) {
-      std::uint8_t* row = img.row(v);
-      for (int u = 0; u < 640; u += 2) {
-        double y[2];
-        bool object = false;
-        for (int k = 0; k < 2; ++k) {
-          seed = seed * 1664525u + 1013904223u;
-          const double x = u + k, d = std::hypot(x - 320, v - 300.0);
-          y[k] = 100 + static_cast<int>((seed >> 24) % 9) - 4;
-          if (d < 30) {
-            object = true;
-            y[k] = 205;
-            const double a = std::atan2(v - 300.0, x - 320);
-            if (patches) {
-              if (onBallPatch(x, v, 320, 300, 30, 0.3, 0.2)) y[k] = 35;
-            } else if (d > 12 && d < 16 && std::cos(3 * a) > 0.3) {
-              y[k] = 95;  // creases: darker than the white, not darker than the field
-            }
+// A white disc (radius 30 px at (320, 300)) on a green field: with `patches` the black-and-white
+// ball, else grey shading and no black patch (a robot's foot: creases, not the ball's black); with
+// `leg` a grey bar 30 px wide standing on it from row 150 (a robot's shin above its foot).
+Image discFrame(bool patches, bool leg = false) {
+  Image img(640, 480);
+  std::uint32_t seed = 4242;
+  for (int v = 0; v < 480; ++v) {
+    std::uint8_t* row = img.row(v);
+    for (int u = 0; u < 640; u += 2) {
+      double y[2];
+      bool object = false;
+      for (int k = 0; k < 2; ++k) {
+        seed = seed * 1664525u + 1013904223u;
+        const double x = u + k, d = std::hypot(x - 320, v - 300.0);
+        y[k] = 100 + static_cast<int>((seed >> 24) % 9) - 4;
+        if (leg && x >= 305 && x < 335 && v >= 150 && v < 285) {
+          object = true;
+          y[k] = 160;
+        }
+        if (d < 30) {
+          object = true;
+          y[k] = 205;
+          const double a = std::atan2(v - 300.0, x - 320);
+          if (patches) {
+            if (onBallPatch(x, v, 320, 300, 30, 0.3, 0.2)) y[k] = 35;
+          } else if (d > 12 && d < 16 && std::cos(3 * a) > 0.3) {
+            y[k] = 95;  // creases: darker than the white, not darker than the field
           }
         }
-        row[2 * u] = static_cast<std::uint8_t>(y[0]);
-        row[2 * u + 2] = static_cast<std::uint8_t>(y[1]);
-        row[2 * u + 1] = row[2 * u + 3] = static_cast<std::uint8_t>(object ? 128 : 110);
       }
+      row[2 * u] = static_cast<std::uint8_t>(y[0]);
+      row[2 * u + 2] = static_cast<std::uint8_t>(y[1]);
+      row[2 * u + 1] = row[2 * u + 3] = static_cast<std::uint8_t>(object ? 128 : 110);
     }
-    return img;
-  };
+  }
+  return img;
+}
+
+// The shaded disc without a black patch is a region that passes, but scores at most half; the
+// black-and-white ball in the open scores more (region and ring).
+TEST(AnyBall, ARegionWithoutABlackPatchScoresHalf) {
   AnyBallConfig cfg;
   cfg.darkPatches = true;
   AnyBallDetector det(cfg);
   Percepts foot, ball;
-  const Image a = frame(false), b = frame(true);
+  const Image a = discFrame(false), b = discFrame(true);
   ASSERT_TRUE(det.detect(a.view(), nullptr, foot)) << "the shaded disc should pass as a region";
   ASSERT_TRUE(det.detect(b.view(), nullptr, ball)) << (det.status() ? det.status() : "");
   EXPECT_LE(foot.ball->confidence, 0.5);
   EXPECT_GT(ball.ball->confidence, 0.5);
   EXPECT_NEAR(ball.ball->u, 320, 0.2 * 30);
   EXPECT_NEAR(ball.ball->v, 300, 0.2 * 30);
+}
+
+// The same shaded disc under a shin (the band directly above it not field colour): a robot's foot,
+// no ball (it passes as a region without the shin, above). The black-and-white ball under the same
+// bar (a ball just in front of a robot's leg) keeps its black patches and is found; with the rule
+// off (maxStructureAbove = 1) the foot is taken for a ball.
+TEST(AnyBall, AFootUnderItsLegIsNotABall) {
+  AnyBallConfig cfg;
+  cfg.darkPatches = true;
+  AnyBallDetector det(cfg);
+  Percepts foot, ball;
+  const Image a = discFrame(false, true), b = discFrame(true, true);
+  EXPECT_FALSE(det.detect(a.view(), nullptr, foot)) << "at " << foot.ball->u << ", " << foot.ball->v;
+  ASSERT_TRUE(det.detect(b.view(), nullptr, ball)) << (det.status() ? det.status() : "");
+  EXPECT_NEAR(ball.ball->u, 320, 0.2 * 30);
+  EXPECT_NEAR(ball.ball->v, 300, 0.2 * 30);
+  cfg.maxStructureAbove = 1;
+  AnyBallDetector off(cfg);
+  Percepts q;
+  ASSERT_TRUE(off.detect(a.view(), nullptr, q)) << "without the rule the foot was expected to pass";
+  EXPECT_NEAR(q.ball->u, 320, 0.2 * 30);
+  EXPECT_NEAR(q.ball->v, 300, 0.2 * 30);
 }
 
 // The field boundary (hullBoundary): a band of the field's colour above the field (a green banner on
