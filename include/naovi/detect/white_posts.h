@@ -67,9 +67,11 @@
 //        never rise above it, robots' legs and bodies hardly reach the horizon;
 //      - around the base (rows base+3 .. base - min(height, 2 w + 2)) field colour lies beside it on at
 //        least one side (a quarter of that side's strip), the interior is brighter than that field by
-//        `minEdgeContrast` / 2, or less than half as saturated (a shaded white face) and not darker
-//        than it (white paint reflects several times as much as the green carpet, even on the shaded
-//        side; shadows, dark gaps and black robot parts are unsaturated but dark), and at most
+//        `minEdgeContrast` / 2, or greyer (a shaded or backlit white face: at most half as saturated,
+//        or less saturated by `minGreyerSpreads` spreads of the field's chroma, since a narrow post
+//        takes chroma from the carpet beside it through blur and the halved chroma resolution) and
+//        not darker than it (white paint reflects several times as much as the green carpet, even on
+//        the shaded side; shadows, dark gaps and black robot parts are unsaturated but dark), and at most
 //        `maxInteriorEdges` of the bar's rows have an edge inside it (a post is plain; robots and
 //        people are textured).
 //     Score: the elongation over 8 widths (at most 1; 1 for a bar cut by the image top), plus the share
@@ -117,6 +119,7 @@ struct WhitePostConfig {
   double minElongationCut = 1.2;    // the same for a post that leaves the image at the top
   double minRise = 2.5;             // widths: the top at least this far above the boundary beside it
   double maxInteriorEdges = 0.3;    // share of the bar's rows with an edge inside it
+  double minGreyerSpreads = 2;      // a shaded face: less saturated than the carpet by this many chroma spreads
   int maxPosts = 2;                 // one goal in view (the other is behind the camera)
   bool weakPartners = true;         // step 5: also pair each chain with weak parallel partner lines
   // The goal (step 6): SPL goal, posts 0.10 m thick, 1.6 m apart centre to centre (B-Human's

@@ -52,6 +52,7 @@ void checkWhitePostConfig(const WhitePostConfig& c) {
   if (!(c.minLumaBand >= 0)) bad("minLumaBand must not be negative");
   if (!(c.edgeNoiseSigmas >= 0)) bad("edgeNoiseSigmas must not be negative");
   if (!(c.minWidthPerRow >= 0)) bad("minWidthPerRow must not be negative");
+  if (!(c.minGreyerSpreads >= 0)) bad("minGreyerSpreads must not be negative");
   if (!(c.minElongation >= 0) || !(c.minElongationCut >= 0)) bad("minElongation(Cut) must not be negative");
   if (c.minGreenRun < 1) bad("minGreenRun must be at least 1, is " + std::to_string(c.minGreenRun));
   if (c.maxGap < 0 || c.maxGap > 16) bad("maxGap must be in [0, 16], is " + std::to_string(c.maxGap));
@@ -467,13 +468,16 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
       for (int s = 0; s < 2; ++s) {
         if (nSide[s] < 0.25 * all[s] || nSide[s] < 1) continue;
         fieldSide = true;
-        // White: brighter than the carpet beside it, or (a shaded face) greyer than it.
+        // White: brighter than the carpet beside it, or (a shaded face) greyer than it: at most half
+        // its saturation, or less saturated by minGreyerSpreads of the carpet's own chroma spread (a
+        // narrow post takes chroma from the carpet beside it through blur and the camera's halved
+        // chroma resolution, so half is not reached).
         const double sideSat = std::hypot(sideU[s] / nSide[s] - 128, sideV[s] / nSide[s] - 128);
+        const bool greyer = inSat <= 0.5 * sideSat || inSat <= sideSat - cfg_.minGreyerSpreads * colours_.chromaSigma;
         // Never darker than it: white paint reflects several times as much light as the green carpet,
         // even on a post's shaded side; dark gaps, shadows and black robot parts are not posts.
         const double sideY = side[s] / nSide[s];
-        brighter =
-            brighter && (inMean >= sideY + 0.5 * cfg_.minEdgeContrast || (inSat <= 0.5 * sideSat && inMean >= sideY));
+        brighter = brighter && (inMean >= sideY + 0.5 * cfg_.minEdgeContrast || (greyer && inMean >= sideY));
       }
       if (!fieldSide) {
         c.rejected = "no field beside its base";

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "goal_fixture.h"
@@ -149,6 +150,37 @@ TEST(WhitePosts, ADarkBarIsNotAPost) {
   for (const WhitePost* c : bar) EXPECT_NE(c->rejected, nullptr);
 }
 
+// A backlit post (a window behind it): its face towards the camera is in shade, as bright as the
+// carpet beside its base (3 code values more, less than the minEdgeContrast / 2 of "brighter") and
+// greyer than it, but not half as saturated (0.55 of the carpet's saturation: a narrow post takes
+// chroma from the carpet beside it). It is less saturated than the carpet by more than minGreyerSpreads
+// of the carpet's chroma spread: a post. Without that rule it is "not brighter than the field".
+TEST(WhitePosts, FindsABacklitPostGreyerThanTheCarpet) {
+  Image img(640, 480);
+  fill(img, 0, 0, 640, 200, 235, 128, 128);  // a bright window down to row 200
+  for (int v = 200; v < 480; ++v)
+    for (int u = 0; u < 640; u += 2) {
+      const int t = ((u * 7 + v * 13) % 11) - 5;
+      fill(img, u, v, u + 2, v + 1, 100 + t, 100 + t / 2, 110 - t / 2);
+    }
+  // Chroma at 0.55 of the carpet's (100, 110) from grey.
+  fill(img, 300, 30, 314, 220, 103, 128 - 28 * 55 / 100, 128 - 18 * 55 / 100);
+  WhitePostDetector det;
+  const std::vector<WhitePost>& posts = det.detect(img.view());
+  ASSERT_EQ(det.status(), nullptr);
+  ASSERT_EQ(posts.size(), 1u);
+  EXPECT_NEAR(posts[0].uBase, 306.5, 1.5);
+  EXPECT_NEAR(posts[0].vBase, 219, 2);
+  WhitePostConfig halfOnly;
+  halfOnly.minGreyerSpreads = 1e9;  // only "at most half as saturated"
+  WhitePostDetector without(halfOnly);
+  EXPECT_TRUE(without.detect(img.view()).empty()) << "found without the chroma-spread rule: the test shows nothing";
+  bool sawReason = false;
+  for (const WhitePost& c : without.candidates())
+    sawReason = sawReason || (c.rejected && std::string(c.rejected) == "not brighter than the field beside its base");
+  EXPECT_TRUE(sawReason);
+}
+
 // Two posts of one goal: as wide as each other at the same base row, 200 pixels (14 widths, less than
 // the 16 of a goal seen square on) apart: both are found and each agrees with the other as its goal's
 // second post. The same second post standing 40 rows higher (farther, but as wide) gives another
@@ -248,6 +280,9 @@ TEST(WhitePosts, BadConfigurationAndViewThrow) {
   WhitePostConfig c;
   c.maxGap = -1;
   EXPECT_THROW(WhitePostDetector{c}, std::invalid_argument);
+  WhitePostConfig greyer;
+  greyer.minGreyerSpreads = -1;
+  EXPECT_THROW(WhitePostDetector{greyer}, std::invalid_argument);
   GoalConfig g;
   g.white = true;
   g.whitePosts.minWidth = 0;
@@ -350,7 +385,8 @@ ModernScores runModern() {
 
 // Enabled: the mode runs on every labelled image (the same work under qemu) and keeps at least the
 // regression floors below: round figures under what it reached when written (recall 20/39, 51 %,
-// precision 20/41, 49 %; docs/detection-goals.md). They are not the target.
+// precision 20/41, 49 %; now 21/39, 54 %, and 21/41, 51 %; docs/detection-goals.md). They are not the
+// issue's target.
 TEST(GoalsModern, WhitePostsOnRoboEireann) {
   const ModernScores s = runModern();
   EXPECT_EQ(s.total.labels, 39);
@@ -359,7 +395,8 @@ TEST(GoalsModern, WhitePostsOnRoboEireann) {
 }
 
 // The target, goalpost recall of at least 60 % (with a precision of at least 50 %): NOT MET
-// (recall 20/39, 51 %: development half 15/21, held-out half 5/18; precision 20/41, 49 %; before the
+// (recall 21/39, 54 %: development half 16/21, held-out half 5/18; precision 21/41, 51 %; before the
+// "greyer by minGreyerSpreads chroma spreads" rule 20/39, 15/21, 5/18, precision 20/41; before the
 // weak partner lines and the goal pairing 13/39, 11/21, 2/18, precision 13/25; the white-threshold
 // detector before that 11/39, 10/21, 1/18, precision 11/34), so disabled; run with
 // --gtest_also_run_disabled_tests.
