@@ -14,7 +14,8 @@
 //   BM_FullClassifyPose      BM_FullClassify on the frames of three camera poses (scene.h)
 //   BM_ScanPipelinePose      BM_ScanPipeline per pose: fixed 4/16/1/0, split adaptive (0.10 m and
 //                            0.065 m balls), fixed 8/16/4/0 refined, single-step adaptive, split
-//                            with upper step 4 and 10 line columns (grid reused / every frame)
+//                            with upper step 4 and 10 line columns (grid reused / every frame; 0.065 m
+//                            and 0.10 m)
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -167,11 +168,12 @@ BENCHMARK(BM_FullClassifyPose)->Arg(0)->Arg(1)->Arg(2);
 // upper scanlines as the fixed grid); 2 the same designed for the 2009 ball (0.065 m); 3 the fixed
 // 8/16/4/0 refined; 4 the single-step adaptive grid of the fourth pass (0.065 m, ballStepFraction 0);
 // 5 the split grid for 0.065 m with upper step 4 and 10 line columns; 6 mode 5 with the grid
-// recomputed every frame (gridTolerance_px 0: what a camera that moves every frame costs).
+// recomputed every frame (gridTolerance_px 0: what a camera that moves every frame costs); 7 the split
+// grid for 0.10 m with upper step 4 and 10 line columns (the sixth pass's target setting).
 scan::ScanlineConfig poseConfig(int mode) {
   scan::ScanlineConfig c;
   if (mode == 1 || mode == 2 || mode >= 4) c.adaptive = true;
-  if (mode == 2 || mode >= 4) c.ballDiameter = 0.065;
+  if (mode == 2 || (mode >= 4 && mode <= 6)) c.ballDiameter = 0.065;
   if (mode == 3) {
     c.lowerSpacing = 8;
     c.step = 4;
@@ -200,7 +202,7 @@ void BM_ScanPipelinePose(benchmark::State& st) {
   st.counters["runs"] = seg.runCount();
   st.counters["samples"] = static_cast<double>(seg.samples());
 }
-BENCHMARK(BM_ScanPipelinePose)->ArgsProduct({{0, 1, 2}, {0, 1, 2, 3, 4, 5, 6}});
+BENCHMARK(BM_ScanPipelinePose)->ArgsProduct({{0, 1, 2}, {0, 1, 2, 3, 4, 5, 6, 7}});
 
 }  // namespace
 

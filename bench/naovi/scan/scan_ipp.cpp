@@ -1,7 +1,10 @@
 // Runs one stage of the scan benchmarks N times on the benchmark frame (scene.h), for callgrind's
 // instruction counts per frame and per sample (docs/vision.md, Performance):
-//   valgrind --tool=callgrind --toggle-collect='stage_*' naovi_scan_ipp STAGE N [LOWER UPPER STEP FINE [BALL_M [BSF [LC
+//   valgrind --tool=callgrind --toggle-collect='*stage_STAGE*' naovi_scan_ipp STAGE N [L U S F [BALL_M [BSF [LC
 //   [MS]]]]]
+// (toggle exactly one stage function: callgrind toggles collection at every nested match, so a
+// pattern matching stage_pipeline and the stages it calls collects almost nothing; apipeline and
+// asegment run stage_pipeline and stage_segment)
 // STAGE: full (BitLut::classify of the whole frame), horizon, boundary (findFieldBoundary),
 // segment (ScanlineSegmenter::segment on a boundary found once), pipeline (horizon + boundary +
 // segment, as BM_ScanPipeline), reference (segmentReference); apipeline and asegment: the same with
@@ -9,7 +12,7 @@
 // LOWER .. FINE given, the adaptive grid's anchor spacing and upper scanlines; BALL_M sets the ball
 // diameter, BSF the ball step fraction, LC the line columns, MS the largest step: ScanlineConfig).
 // STAGE:POSE picks the frame of camera pose 0, 1 or 2 (scene.h; default 0), e.g.
-//   valgrind --tool=callgrind --toggle-collect='stage_*' naovi_scan_ipp apipeline:1 10
+//   valgrind --tool=callgrind --toggle-collect='*stage_pipeline*' naovi_scan_ipp apipeline:1 10
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>

@@ -208,6 +208,21 @@ class ScanlineSegmenter {
   std::vector<int> segStart_[2], segStep_[2], segOfRow_[2];
   int nSeg_[2] = {0, 0};
   std::vector<int> levelOf_;  // per scanline: log2(spacing / minSpacing)
+  // The fast walk's form of the same rows, per schedule: every grid row of the image in order
+  // (gridRows_, with the image height after the last), the index of the first grid row at or below each
+  // row r (gridIndex_[r], r = 0 .. height), and each grid row's byte offset for the image stride
+  // offStride_ (rowOff_; set by setRowOffsets when the stride or the grid changes). The walk then
+  // addresses its samples through the table: no per-segment set-up, and the previous grid row of a
+  // sample (refinement) is the table's previous entry.
+  std::vector<std::int16_t> gridRows_[2];
+  std::vector<int> gridIndex_[2];
+  std::vector<std::ptrdiff_t> rowOff_[2];
+  std::ptrdiff_t offStride_ = -1;
+  void setRowOffsets(std::ptrdiff_t stride);
+  // Per lower scanline, the row where it ends (before the boundary is applied): [0] without a camera
+  // (the fixed grid: the image height; the adaptive segmenter's finer columns: 0), [1] on the adaptive
+  // grid (the end of the rows of its spacing; set by setGrid).
+  std::vector<int> lowerEnd_[2];
   // The camera the grid was last computed for (gridTolerance_px).
   bool gridValid_ = false;
   double gridR_[9] = {}, gridH_ = 0;
@@ -365,8 +380,8 @@ struct ColumnRuns {
 
 // The rows [v0, vEnd) one by one from key `key` (the key of row v0 - 1); returns the last row's key.
 template <int OY, int OU, int OV, class Classifier, class Key>
-Key scanRows(ColumnRuns& st, const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride, int v0, int vEnd,
-             Key key) {
+__attribute__((always_inline)) inline Key scanRows(ColumnRuns& st, const Classifier& cls, const std::uint8_t* col,
+                                                   std::ptrdiff_t stride, int v0, int vEnd, Key key) {
   using SK = ScanKey<Classifier>;
   const std::uint8_t* q = col + static_cast<std::ptrdiff_t>(v0) * stride;
   for (int v = v0; v < vEnd; ++v, q += stride) {
@@ -435,8 +450,8 @@ Run* ScanlineSegmenter::walkColumn(const Classifier& cls, const std::uint8_t* co
   return st.out;
 }
 
-// The adaptive grid's column walk: the step segments one after the other (segment i's grid rows are
-// segStart_[i] + j segStep_[i]), the same sample loop and keyChanged as walkColumn.
+// The adaptive grid's column walk: the schedule's grid rows below vTop through the row table (each
+// sample one table load more than walkColumn's, no per-segment set-up), the same keyChanged.
 template <int OY, int OU, int OV, class Classifier>
 Run* ScanlineSegmenter::walkAdaptive(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride,
                                      const Scanline& s, Run* out) {
@@ -446,35 +461,39 @@ Run* ScanlineSegmenter::walkAdaptive(const Classifier& cls, const std::uint8_t* 
   Key key = SK::key(cls, p[OY], p[OU], p[OV]);
   ColumnRuns st{out, s.vTop, SK::classOf(cls, key), s.level, static_cast<std::int16_t>(s.u), 0};
   const bool refine = cfg_.refine;
-  const int sched = s.lineColumn ? 0 : 1, nSeg = nSeg_[sched];
-  const int* const segStart = segStart_[sched].data();
-  const int* const segStep = segStep_[sched].data();
-  int last = s.vTop;  // the last grid row sampled
-  long n = 1;         // grid samples (vTop, then the loop's)
-  for (int i = s.vTop + 1 < height_ ? segOfRow_[sched][s.vTop + 1] : nSeg; i < nSeg && segStart[i] < s.vBottom; ++i) {
-    const int a = segStart[i], hi = std::min(segStart[i + 1], s.vBottom);
-    const int step = segStep[i], shift = __builtin_ctz(static_cast<unsigned>(step));  // steps are powers of two
-    // A segment's first row is a grid row: only the scanline's first segment starts inside one.
-    int v = a > s.vTop ? a : a + ((s.vTop + 1 - a + step - 1) >> shift << shift);
-    if (v >= hi) continue;
-    n += (hi - v + step - 1) >> shift;
-    const std::ptrdiff_t inc = stride * step;
-    const std::uint8_t* q = col + static_cast<std::ptrdiff_t>(v) * stride;
+  const int sched = s.lineColumn ? 0 : 1;
+  const int* const index = gridIndex_[sched].data();
+  const int j0 = index[s.vTop + 1], j1 = index[s.vBottom];  // grid rows [j0, j1): those in (vTop, vBottom)
+  if (j0 < j1) {
+    const std::ptrdiff_t* const off = rowOff_[sched].data();
+    const std::int16_t* const rows = gridRows_[sched].data();
     {
+      const std::uint8_t* q = col + off[j0];
       const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
-      if (k != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, last, v, key, k, refine);
-      v += step;
-      q += inc;
+      if (k != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, s.vTop, rows[j0], key, k, refine);
     }
-    for (; v < hi; v += step, q += inc) {
+    // Two samples an iteration (one loop test and one branch for both).
+    const std::ptrdiff_t *o = off + j0 + 1, *const e = off + j1;
+    for (; o + 1 < e; o += 2) {
+      const std::uint8_t* q0 = col + o[0];
+      const std::uint8_t* q1 = col + o[1];
+      const Key k0 = SK::key(cls, q0[OY], q0[OU], q0[OV]);
+      const Key k1 = SK::key(cls, q1[OY], q1[OU], q1[OV]);
+      if (__builtin_expect((k0 != key) | (k1 != key), 0)) {
+        const std::ptrdiff_t j = o - off;
+        if (k0 != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, rows[j - 1], rows[j], key, k0, refine);
+        if (k1 != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, rows[j], rows[j + 1], key, k1, refine);
+      }
+    }
+    if (o < e) {
+      const std::uint8_t* q = col + *o;
       const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
-      if (__builtin_expect(k != key, 0))
-        key = keyChanged<OY, OU, OV>(st, cls, col, stride, v - step, v, key, k, refine);
+      const std::ptrdiff_t j = o - off;
+      if (k != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, rows[j - 1], rows[j], key, k, refine);
     }
-    last = v - step;
   }
   st.emit(s.vBottom, st.cur);
-  samples_ += n + st.refined;
+  samples_ += 1 + (j1 - j0) + st.refined;
   return st.out;
 }
 
@@ -489,6 +508,7 @@ void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, c
   check(img);
   setGrid(camera);
   setBounds(fb);
+  if (gridOn_ && img.stride != offStride_) setRowOffsets(img.stride);
   const bool yuyv = img.format == PixelFormat::YUYV;
   for (Scanline& s : lines_) {
     s.firstRun = nRuns_;

@@ -87,39 +87,75 @@ void fitFieldBoundary(FieldBoundary& fb, const FieldBoundaryConfig& cfg, const g
   fb.status = FieldBoundary::Status::Found;
   fitLine(fb, use, fb.regression);
 
-  // RANSAC, exhaustive over pairs (the found points packed into arrays, consensus sets as bit masks).
+  // RANSAC, exhaustive over pairs (the found points packed into arrays, consensus sets as bit masks),
+  // in integers: with U = 2u + 1 (twice the column centre) and D = Ub - Ua > 0 (the columns increase),
+  // point k's distance to the line through a and b is |N| / D with
+  // N = (va - vk) D + (vb - va)(Uk - Ua), so the inlier test |N| <= thr D is exact and the residual sums
+  // S / D are compared by cross-multiplying (no floating point: the Geode's x87, emulated in software by
+  // qemu, made the double version cost most of the boundary there).
   int idx[FieldBoundary::kMaxScanlines];
-  double pu[FieldBoundary::kMaxScanlines], pv[FieldBoundary::kMaxScanlines];
+  std::int32_t pu[FieldBoundary::kMaxScanlines], pv[FieldBoundary::kMaxScanlines];
   int n = 0;
   for (int i = 0; i < fb.scanlines; ++i)
     if (use[i]) {
       idx[n] = i;
-      pu[n] = fb.u[i] + 0.5;
+      pu[n] = 2 * fb.u[i] + 1;
       pv[n] = fb.v[i];
       ++n;
     }
+  // With |U| <= Um and |v| <= Vm: N and its terms are below 8 Um Vm and S <= 16 |N|, so int32 holds
+  // them while Um Vm < 2^24 (every camera image: 2 W H; points given to fitFieldBoundary may be
+  // anywhere, then int64).
+  long long um = 1, vm = 1;
+  for (int k = 0; k < n; ++k) {
+    um = std::max(um, std::llabs(pu[k]));
+    vm = std::max(vm, std::llabs(pv[k]));
+  }
+  const bool small = um * vm < (1ll << 24);
   int bestCount = -1;
-  double bestResid = 0;
+  long long bestS = 0, bestD = 1;
   std::uint32_t bestMask = 0;
   const double thr = cfg.inlierThreshold;
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      const double ua = pu[a], va = pv[a];
-      const double slope = (pv[b] - va) / (pu[b] - ua);
+      std::int32_t d = pu[b] - pu[a], dv = pv[b] - pv[a];
+      if (d == 0) continue;  // one column twice (given points): no line of finite slope
+      if (d < 0) {           // given points out of order: the same line
+        d = -d;
+        dv = -dv;
+      }
+      const double td = thr * d;  // >= 0: truncation is the floor
       int count = 0;
-      double resid = 0;
       std::uint32_t mask = 0;
-      for (int k = 0; k < n; ++k) {
-        const double r = std::abs(va + slope * (pu[k] - ua) - pv[k]);
-        if (r <= thr) {
-          mask |= 1u << k;
+      long long sum = 0;
+      if (small) {
+        // N = C + dv Uk - d vk with C = va d - dv Ua.
+        const std::int32_t c = pv[a] * d - dv * pu[a], t = td < 2e9 ? static_cast<std::int32_t>(td) : 2000000000;
+        std::int32_t s = 0;
+        std::uint32_t bit = 1;
+        for (int k = 0; k < n; ++k, bit += bit) {
+          const std::int32_t r = std::abs(c + dv * pu[k] - d * pv[k]);
+          if (r > t) continue;
+          mask |= bit;
           ++count;
-          resid += r;
+          s += r;
+        }
+        sum = s;
+      } else {
+        const long long c = static_cast<long long>(pv[a]) * d - static_cast<long long>(dv) * pu[a];
+        const long long t = td < 9e18 ? static_cast<long long>(td) : 9000000000000000000ll;
+        for (int k = 0; k < n; ++k) {
+          const long long r = std::llabs(c + static_cast<long long>(dv) * pu[k] - static_cast<long long>(d) * pv[k]);
+          const bool in = r <= t;
+          mask |= static_cast<std::uint32_t>(in) << k;
+          count += in;
+          sum += in ? r : 0;
         }
       }
-      if (count > bestCount || (count == bestCount && resid < bestResid)) {
+      if (count > bestCount || (count == bestCount && sum * bestD < bestS * d)) {
         bestCount = count;
-        bestResid = resid;
+        bestS = sum;
+        bestD = d;
         bestMask = mask;
       }
     }

@@ -174,8 +174,15 @@ ScanlineSegmenter::ScanlineSegmenter(int width, int height, const ScanlineConfig
       segStart_[k].assign(static_cast<std::size_t>(nb) + 1, height);
       segStep_[k].assign(static_cast<std::size_t>(nb), 1);
       segOfRow_[k].assign(static_cast<std::size_t>(height), 0);
+      gridRows_[k].assign(static_cast<std::size_t>(height) + 1, static_cast<std::int16_t>(height));
+      gridIndex_[k].assign(static_cast<std::size_t>(height) + 1, 0);
+      rowOff_[k].assign(static_cast<std::size_t>(height) + 1, 0);
     }
   }
+  lowerEnd_[0].assign(static_cast<std::size_t>(nLower_), height);
+  lowerEnd_[1].assign(static_cast<std::size_t>(nLower_), height);
+  if (cfg.adaptive)  // without a camera: the fixed grid's columns only
+    for (int i = 0; i < nLower_; ++i) lowerEnd_[0][i] = lines_[i].spacing >= cfg.lowerSpacing ? height : 0;
   // At most one run per sample: a scanline of `height` rows has at most height / step + 1 grid samples
   // (plus the fine rows), and with refinement at most one sample per row (the adaptive grid may sample
   // every row).
@@ -357,46 +364,127 @@ void ScanlineSegmenter::setGrid(const geometry::CameraModel* camera) {
     start[n] = height_;
     for (int i = 0; i < n; ++i)
       for (int v = start[i]; v < start[i + 1]; ++v) segOfRow_[sched][v] = i;
+    // The same rows as a table (walkAdaptive): segment i's rows start[i] + j step[i].
+    std::int16_t* rows = gridRows_[sched].data();
+    int* index = gridIndex_[sched].data();
+    int j = 0;
+    for (int i = 0; i < n; ++i)
+      for (int v = start[i]; v < start[i + 1]; v += step[i]) rows[j++] = static_cast<std::int16_t>(v);
+    const int count = j;
+    rows[count] = static_cast<std::int16_t>(height_);
+    for (int r = 0, g = 0; r <= height_; ++r) {
+      while (g < count && rows[g] < r) ++g;
+      index[r] = g;
+    }
   }
+  for (int i = 0; i < nLower_; ++i) lowerEnd_[1][i] = spacingEnd_[levelOf_[i]];
+  offStride_ = -1;  // the row offsets are for the old grid
+}
+
+void ScanlineSegmenter::setRowOffsets(std::ptrdiff_t stride) {
+  for (int k = 0; k < 2; ++k)
+    for (std::size_t j = 0; j < rowOff_[k].size(); ++j) rowOff_[k][j] = gridRows_[k][j] * stride;
+  offStride_ = stride;
 }
 
 void ScanlineSegmenter::check(const ImageView& img) const {
   checkSegmenterSize(img, width_, height_, "ScanlineSegmenter");
 }
 
+namespace {
+// The rows static_cast<int>(clamp(a + d uc / w, 0, h)) for the columns uc = u0 + 0.5 + i du, i = 0 .. n
+// - 1 (the scanlines of one level are evenly spaced), into rows[i * rowStride]: the line stepped in
+// 32.32 fixed point (one integer add a column instead of a division; the emulated x87 of the Geode
+// build made the per-column doubles cost most of setBounds there). Where the fixed-point value lies
+// within 2^-20 of an integer row the double expression decides, so every row is the double
+// expression's (with all values within 2^20 rows, the doubles' errors are about 2^-32 a term and the
+// fixed point's 2^-33 a column: below 2^-23 over 320 columns).
+struct RowLine {
+  double a, d, w, h;
+  int row(double uc) const { return static_cast<int>(std::min(std::max(a + d * uc / w, 0.0), h)); }
+};
+template <class Store>
+void linearRows(const RowLine& l, int u0, int du, int n, Store store) {
+  if (n <= 0) return;
+  constexpr double kOne = 4294967296.0;  // 2^32
+  const double x0 = l.a + l.d * (u0 + 0.5) / l.w, dx = l.d * du / l.w;
+  // Beyond +-2^20 rows (or not finite) the fixed point does not apply: the double expression per column.
+  const double far = 1048576.0, xn = x0 + dx * n;
+  if (!(std::abs(x0) < far && std::abs(xn) < far && std::abs(dx) < far)) {
+    for (int i = 0; i < n; ++i) store(i, l.row(u0 + i * du + 0.5));
+    return;
+  }
+  const std::int64_t step = static_cast<std::int64_t>(std::llround(dx * kOne));
+  std::int64_t x = static_cast<std::int64_t>(std::llround(x0 * kOne));
+  const int h = static_cast<int>(l.h);
+  constexpr std::uint32_t kGuard = 1u << 12;  // 2^-20 in 32.32
+  for (int i = 0; i < n; ++i, x += step) {
+    const std::uint32_t frac = static_cast<std::uint32_t>(x);
+    int r;
+    if (frac + kGuard <= 2 * kGuard) {  // frac within 2^-20 of an integer: the double expression
+      r = l.row(u0 + i * du + 0.5);
+    } else {
+      const std::int64_t whole = x >> 32;  // floor
+      r = whole < 0 ? 0 : whole >= h ? h : static_cast<int>(whole);
+    }
+    store(i, r);
+  }
+}
+}  // namespace
+
 void ScanlineSegmenter::setBounds(const FieldBoundary& fb) {
   nRuns_ = 0;
   nBlobs_ = 0;
   samples_ = 0;
   truncated_ = false;
-  // FieldBoundary::at and limitAt, with the line models' terms taken out of the loop (the same
-  // expressions, so the same rows); the representative model through at().
+  // FieldBoundary::at and limitAt, with the line models' terms taken out of the loop (the same rows:
+  // linearRows); the representative model through at(). The lower scanlines first (lines_[0,
+  // nLower_)), then the upper ones, each level evenly spaced (constructor); segment() sets firstRun and
+  // runCount.
   const bool found = fb.status == FieldBoundary::Status::Found;
   const bool linear = found && fb.model != FieldBoundaryConfig::Model::Representative;
   const geometry::ImageLine& line = fb.model == FieldBoundaryConfig::Model::Regression ? fb.regression : fb.ransac;
-  const double l0 = line.vLeft, ld = line.vRight - line.vLeft;
-  const double m0 = fb.limit.vLeft, md = fb.limit.vRight - fb.limit.vLeft;
   const double w = fb.width, h = fb.height;
-  auto clampRow = [h](double v) { return std::min(std::max(v, 0.0), h); };
-  for (Scanline& s : lines_) {
-    const double uc = s.u + 0.5;
-    const double bv = !found ? h : linear ? clampRow(l0 + ld * uc / w) : fb.at(uc);
-    const int boundary = static_cast<int>(bv);
-    if (s.level == 0) {
-      s.vTop = boundary;
-      s.vBottom = height_;
-      if (cfg_.adaptive) {
-        // The column's rows: where the grid's spacing is at most its own (without a camera: the
-        // fixed grid's columns only, every row).
-        s.vBottom = gridOn_ ? spacingEnd_[levelOf_[&s - lines_.data()]] : s.spacing >= cfg_.lowerSpacing ? height_ : 0;
-        s.vBottom = std::max(s.vBottom, s.vTop);
-      }
-    } else {
-      s.vTop = static_cast<int>(found ? std::min(clampRow(m0 + md * uc / w), bv) : h);
-      s.vBottom = boundary;
+  Scanline* const lines = lines_.data();
+  const int n = static_cast<int>(lines_.size());
+  const int* const end = lowerEnd_[gridOn_ ? 1 : 0].data();
+  if (!found) {
+    const int b = static_cast<int>(h);
+    for (int i = 0; i < n; ++i) {
+      lines[i].vTop = b;
+      lines[i].vBottom = i < nLower_ ? std::max(end[i], b) : b;
     }
-    s.firstRun = nRuns_;
-    s.runCount = 0;
+    return;
+  }
+  const int nUpper = n - nLower_;
+  Scanline* const upper = lines + nLower_;
+  if (linear) {
+    const RowLine boundary{line.vLeft, line.vRight - line.vLeft, w, h};
+    const RowLine limit{fb.limit.vLeft, fb.limit.vRight - fb.limit.vLeft, w, h};
+    const auto du = [&](const Scanline* l, int count) { return count > 1 ? l[1].u - l[0].u : 1; };
+    linearRows(boundary, nLower_ > 0 ? lines[0].u : 0, du(lines, nLower_), nLower_, [&](int i, int r) {
+      lines[i].vTop = r;
+      lines[i].vBottom = std::max(end[i], r);
+    });
+    const int u0 = nUpper > 0 ? upper[0].u : 0, d = du(upper, nUpper);
+    linearRows(boundary, u0, d, nUpper, [&](int i, int r) { upper[i].vBottom = r; });
+    // static_cast<int>(min(limit, boundary)) = min of the two rows (both >= 0, truncation monotone).
+    linearRows(limit, u0, d, nUpper, [&](int i, int r) { upper[i].vTop = std::min(r, upper[i].vBottom); });
+    return;
+  }
+  const double m0 = fb.limit.vLeft, md = fb.limit.vRight - fb.limit.vLeft;
+  auto clampRow = [h](double v) { return std::min(std::max(v, 0.0), h); };
+  for (int i = 0; i < nLower_; ++i) {
+    Scanline& s = lines[i];
+    const int boundary = static_cast<int>(fb.at(s.u + 0.5));
+    s.vTop = boundary;
+    s.vBottom = std::max(end[i], boundary);
+  }
+  for (int i = 0; i < nUpper; ++i) {
+    Scanline& s = upper[i];
+    const double uc = s.u + 0.5, bv = fb.at(uc);
+    s.vTop = static_cast<int>(std::min(clampRow(m0 + md * uc / w), bv));
+    s.vBottom = static_cast<int>(bv);
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "scene_fixture.h"
 
@@ -205,6 +206,51 @@ TEST(ScanlineSegmenter, SkyGivesNoRuns) {
   EXPECT_EQ(seg.runCount(), 0);
   seg.makeBlobs();
   EXPECT_EQ(seg.blobCount(), 0);
+}
+
+// setBounds steps the boundary and limit lines across the columns in fixed point and falls back to
+// the double expression near integer rows: every scanline's rows must still be exactly
+// static_cast<int>(FieldBoundary::at / limitAt). Lines through multiples of 1/8 row (so that many
+// columns land exactly on or just beside an integer row), level and steep lines, lines far outside the
+// image (the all-double path); the fixed grid and the adaptive segmenter's finer columns.
+TEST(ScanlineSegmenter, BoundsAreTheBoundaryRowsOfAnyLine) {
+  Image img(320, 240);
+  const std::vector<std::uint8_t> classes(320 * 240, 0);
+  const ClassMapClassifier cls{classes.data(), 320};
+  ScanlineConfig adaptive;
+  adaptive.adaptive = true;
+  ScanlineSegmenter fixed(320, 240, ScanlineConfig{4, 16, 1}), fine(320, 240, adaptive);
+  unsigned seed = 12345;
+  const auto next = [&seed](int lo, int hi) {
+    seed = seed * 1103515245u + 12345u;
+    return lo + static_cast<int>((seed >> 8) % static_cast<unsigned>(hi - lo + 1));
+  };
+  int checked = 0;
+  for (int t = 0; t < 400; ++t) {
+    FieldBoundary fb;
+    fb.status = FieldBoundary::Status::Found;
+    fb.width = 320;
+    fb.height = 240;
+    fb.model = FieldBoundaryConfig::Model::Ransac;
+    const double scale = t % 50 == 49 ? 1e7 : t % 10 == 9 ? 64.0 : 1.0;  // far and steep lines too
+    fb.ransac = geometry::ImageLine{scale * next(-400, 2400) / 8.0, scale * next(-400, 2400) / 8.0};
+    if (t % 7 == 0) fb.ransac.vRight = fb.ransac.vLeft;  // level, often on an integer row
+    fb.limit = geometry::ImageLine{next(-800, 1600) / 8.0, next(-800, 1600) / 8.0};
+    for (ScanlineSegmenter* seg : {&fixed, &fine}) {
+      seg->segment(img.view(), fb, cls);
+      for (const Scanline& s : seg->scanlines()) {
+        const int boundary = static_cast<int>(fb.at(s.u + 0.5));
+        if (s.level == 0) {
+          ASSERT_EQ(s.vTop, boundary) << "line " << t << " column " << s.u;
+        } else {
+          ASSERT_EQ(s.vBottom, boundary) << "line " << t << " column " << s.u;
+          ASSERT_EQ(s.vTop, static_cast<int>(fb.limitAt(s.u + 0.5))) << "line " << t << " column " << s.u;
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 400 * 200);
 }
 
 }  // namespace
