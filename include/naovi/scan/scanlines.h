@@ -204,8 +204,8 @@ class ScanlineSegmenter {
   std::vector<Band> bands_;      // per band of bandRows rows
   std::vector<int> spacingEnd_;  // per power of two c (index log2 c): rows where spacing <= c minSpacing end
   // Step segments per schedule (0: line columns, 1: ball columns; segStart_ has one more entry: the
-  // image height) and the step segment of each row.
-  std::vector<int> segStart_[2], segStep_[2], segOfRow_[2];
+  // image height).
+  std::vector<int> segStart_[2], segStep_[2];
   int nSeg_[2] = {0, 0};
   std::vector<int> levelOf_;  // per scanline: log2(spacing / minSpacing)
   // The fast walk's form of the same rows, per schedule: every grid row of the image in order

@@ -173,7 +173,6 @@ ScanlineSegmenter::ScanlineSegmenter(int width, int height, const ScanlineConfig
     for (int k = 0; k < 2; ++k) {
       segStart_[k].assign(static_cast<std::size_t>(nb) + 1, height);
       segStep_[k].assign(static_cast<std::size_t>(nb), 1);
-      segOfRow_[k].assign(static_cast<std::size_t>(height), 0);
       gridRows_[k].assign(static_cast<std::size_t>(height) + 1, static_cast<std::int16_t>(height));
       gridIndex_[k].assign(static_cast<std::size_t>(height) + 1, 0);
       rowOff_[k].assign(static_cast<std::size_t>(height) + 1, 0);
@@ -362,8 +361,6 @@ void ScanlineSegmenter::setGrid(const geometry::CameraModel* camera) {
       ++n;
     }
     start[n] = height_;
-    for (int i = 0; i < n; ++i)
-      for (int v = start[i]; v < start[i + 1]; ++v) segOfRow_[sched][v] = i;
     // The same rows as a table (walkAdaptive): segment i's rows start[i] + j step[i].
     std::int16_t* rows = gridRows_[sched].data();
     int* index = gridIndex_[sched].data();
