@@ -22,14 +22,17 @@ using namespace naovi::detect;
 
 int usage(FILE* f) {
   std::fprintf(f,
-               "usage: naovi eval --detections OUT.jsonl --labels DIR|FILE.csv [--margin M] [--pixel-aspect A]\n"
+               "usage: naovi eval --detections OUT.jsonl --labels DIR|FILE.csv [--label-fixes FILE] [--margin M]\n"
+               "                  [--pixel-aspect A]\n"
                "Scores `naovi detect --json` output. DIR: YOLO labels (DIR/labels/*.txt or DIR/*.txt, one file per\n"
                "image, 'class cx cy w h' normalised; classes 0 ball, 1 robot, 2 goalpost, 3 penalty spot), matched\n"
                "to the detections by the frame's file name; a detection counts when its centre lies in the label\n"
                "box grown by M (0.25) of its size on each side. FILE.csv: ball circles per frame index\n"
                "(tests/naovi/labels/bhuman2009_ball.csv); a detection counts when its centre lies within the\n"
                "circle (rows count A times, default 2, the B-Human 2009 frames). Prints per class: labels,\n"
-               "true and false positives, misses, precision, recall, median centre error (pixels).\n");
+               "true and false positives, misses, precision, recall, median centre error (pixels).\n"
+               "--label-fixes FILE: class corrections for YOLO label files known to be wrong, one image a line,\n"
+               "'STEM FROM>TO ...' (tests/naovi/labels/roboeireann_label_fixes.txt); each use is said on stderr.\n");
   return f == stdout ? 0 : 2;
 }
 
@@ -110,7 +113,7 @@ void print(const std::map<int, ClassScore>& scores, const std::map<int, long>& l
 
 int run(int argc, char** argv) {
   try {
-    std::string detPath, labelPath;
+    std::string detPath, labelPath, fixesPath;
     double margin = 0.25, aspect = 2.0;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -120,6 +123,8 @@ int run(int argc, char** argv) {
         detPath = value();
       else if (a == "--labels")
         labelPath = value();
+      else if (a == "--label-fixes")
+        fixesPath = value();
       else if (a == "--margin")
         margin = std::stod(value());
       else if (a == "--pixel-aspect")
@@ -131,6 +136,9 @@ int run(int argc, char** argv) {
     const std::vector<DetFrame> dets = readDetections(detPath);
     std::map<int, ClassScore> scores;
     std::map<int, long> labelCounts;
+    const LabelFixes fixes = fixesPath.empty() ? LabelFixes{} : readLabelFixes(fixesPath);
+    if (!fixes.empty() && !fs::is_directory(labelPath))
+      throw std::invalid_argument("--label-fixes applies to YOLO label directories, not to " + labelPath);
     if (fs::is_directory(labelPath)) {
       const fs::path dir =
           fs::is_directory(fs::path(labelPath) / "labels") ? fs::path(labelPath) / "labels" : fs::path(labelPath);
@@ -151,10 +159,15 @@ int run(int argc, char** argv) {
                                    std::to_string(d.line) + ") has no label file " + stem(d.frame) + ".txt in " +
                                    dir.string());
         seen.insert(it->first);
-        const auto boxes = readYoloLabels(it->second.string());
+        auto boxes = readYoloLabels(it->second.string());
+        if (applyLabelFixes(fixes, it->first, boxes))
+          std::fprintf(stderr, "label fix applied: %s\n", it->first.c_str());
         for (const auto& b : boxes) ++labelCounts[b.cls];
         scoreYoloFrame(boxes, d.all, d.width, d.height, margin, scores);
       }
+      for (const auto& [s, f] : fixes)
+        if (!files.count(s))
+          throw std::runtime_error(fixesPath + ": image '" + s + "' has no label file in " + dir.string());
       for (const auto& [s, p] : files)
         if (!seen.count(s))
           throw std::runtime_error("labels do not match the images: label file " + p.string() + " has no frame in " +

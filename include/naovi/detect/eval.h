@@ -33,6 +33,16 @@ struct YoloBox {
 std::vector<YoloBox> readYoloLabels(const std::string& path);
 std::vector<YoloBox> parseYoloLabels(const std::string& text, const std::string& name);
 
+// Corrections to label files known to be wrong, per image stem: a class permutation (every class
+// that is renamed is also the new name of one other, so no label is lost or doubled). Text form, one
+// image a line, '#' starts a comment: "STEM FROM>TO FROM>TO ...". Throws LabelError naming the file
+// and line for a malformed entry, a stem given twice, or a mapping that is not a permutation.
+using LabelFixes = std::map<std::string, std::map<int, int>>;
+LabelFixes readLabelFixes(const std::string& path);
+LabelFixes parseLabelFixes(const std::string& text, const std::string& name);
+// Renames the classes of `boxes` by the fix for `stem`, if there is one; true when there was.
+bool applyLabelFixes(const LabelFixes& fixes, const std::string& stem, std::vector<YoloBox>& boxes);
+
 struct BallLabel {
   int index = 0;
   bool visible = false;

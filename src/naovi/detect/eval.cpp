@@ -73,6 +73,53 @@ std::vector<YoloBox> parseYoloLabels(const std::string& text, const std::string&
 
 std::vector<YoloBox> readYoloLabels(const std::string& path) { return parseYoloLabels(readText(path), path); }
 
+LabelFixes parseLabelFixes(const std::string& text, const std::string& name) {
+  LabelFixes out;
+  std::istringstream in(text);
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    const auto f = split(line, ' ');
+    if (f.empty()) continue;
+    const std::string where = name + " line " + std::to_string(no) + ": ";
+    if (f.size() < 2) throw LabelError(where + "expected an image stem and at least one FROM>TO");
+    if (out.count(f[0])) throw LabelError(where + "image '" + f[0] + "' is given twice");
+    std::map<int, int> map;
+    for (std::size_t i = 1; i < f.size(); ++i) {
+      const auto gt = f[i].find('>');
+      double a = 0, b = 0;
+      if (gt == std::string::npos || !number(f[i].substr(0, gt), a) || !number(f[i].substr(gt + 1), b) || a < 0 ||
+          b < 0 || a != std::floor(a) || b != std::floor(b))
+        throw LabelError(where + "'" + f[i] + "' is not FROM>TO with two class numbers");
+      if (!map.emplace(static_cast<int>(a), static_cast<int>(b)).second)
+        throw LabelError(where + "class " + f[i].substr(0, gt) + " is renamed twice");
+    }
+    std::map<int, int> targets;
+    for (const auto& [from, to] : map) ++targets[to];
+    for (const auto& [from, to] : map)
+      if (targets[to] > 1 || !map.count(to))
+        throw LabelError(where + "not a permutation: class " + std::to_string(to) +
+                         (targets[to] > 1 ? " is the new name of two classes" : " gets labels but keeps its own"));
+    out.emplace(f[0], std::move(map));
+  }
+  return out;
+}
+
+LabelFixes readLabelFixes(const std::string& path) { return parseLabelFixes(readText(path), path); }
+
+bool applyLabelFixes(const LabelFixes& fixes, const std::string& stem, std::vector<YoloBox>& boxes) {
+  const auto it = fixes.find(stem);
+  if (it == fixes.end()) return false;
+  for (auto& b : boxes) {
+    const auto m = it->second.find(b.cls);
+    if (m != it->second.end()) b.cls = m->second;
+  }
+  return true;
+}
+
 std::vector<BallLabel> parseBallLabels(const std::string& text, const std::string& name) {
   std::vector<BallLabel> out;
   std::istringstream in(text);

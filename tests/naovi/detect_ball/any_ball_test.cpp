@@ -22,7 +22,10 @@ namespace {
 // The 36 images split by name order: the first 18 are the development half (the only one looked at
 // while the detector was changed), the last 18 the held-out half. Scores: [0] development, [1] held-out,
 // [2] all. Matching: the detection's centre inside the label box grown by a quarter on each side.
-std::array<ClassScore, 3> runModern(const AnyBallConfig& cfg) {
+// Scored twice: [0] against the labels as published, [1] with the project's label fixes
+// (tests/naovi/labels/roboeireann_label_fixes.txt, checked by eye).
+std::array<std::array<ClassScore, 3>, 2> runModern(const AnyBallConfig& cfg) {
+  const LabelFixes fixes = readLabelFixes(balltest::sourcePath("tests/naovi/labels/roboeireann_label_fixes.txt"));
   const std::string dir = balltest::dataPath("modern/roboeireann_labeled");
   auto src = camera::openFrameSource(dir + "/images");
   EXPECT_EQ(src->size(), 36u);
@@ -32,43 +35,53 @@ std::array<ClassScore, 3> runModern(const AnyBallConfig& cfg) {
     return std::filesystem::path(src->frameName(a)).filename() < std::filesystem::path(src->frameName(b)).filename();
   });
   AnyBallDetector det(cfg);
-  std::map<int, ClassScore> scores[3];
+  std::map<int, ClassScore> scores[2][3];
+  int fixed = 0;
   Image scratch;
   for (std::size_t k = 0; k < order.size(); ++k) {
     const std::size_t i = order[k];
     const ImageView f = src->frame(i, scratch);
     const std::string stem = std::filesystem::path(src->frameName(i)).stem().string();
-    const auto labels = readYoloLabels(dir + "/labels/" + stem + ".txt");
+    std::vector<YoloBox> labels[2] = {readYoloLabels(dir + "/labels/" + stem + ".txt"), {}};
+    labels[1] = labels[0];
+    fixed += applyLabelFixes(fixes, stem, labels[1]);
     Percepts p;
     det.detect(f, nullptr, p);
     std::vector<PointDetection> d;
     if (p.ball) d.push_back({0, p.ball->u, p.ball->v});
-    std::vector<YoloBox> balls;
-    for (const auto& b : labels)
-      if (b.cls == 0) balls.push_back(b);
-    scoreYoloFrame(balls, d, f.width, f.height, 0.25, scores[k < order.size() / 2 ? 0 : 1]);
-    scoreYoloFrame(balls, d, f.width, f.height, 0.25, scores[2]);
+    for (int l = 0; l < 2; ++l) {
+      std::vector<YoloBox> balls;
+      for (const auto& b : labels[l])
+        if (b.cls == 0) balls.push_back(b);
+      scoreYoloFrame(balls, d, f.width, f.height, 0.25, scores[l][k < order.size() / 2 ? 0 : 1]);
+      scoreYoloFrame(balls, d, f.width, f.height, 0.25, scores[l][2]);
+    }
   }
-  return {scores[0][0], scores[1][0], scores[2][0]};
+  EXPECT_EQ(fixed, static_cast<int>(fixes.size())) << "a label fix names an image that is not there";
+  return {{{scores[0][0][0], scores[0][1][0], scores[0][2][0]}, {scores[1][0][0], scores[1][1][0], scores[1][2][0]}}};
 }
 
-std::array<ClassScore, 3> modernScores() {
+std::array<std::array<ClassScore, 3>, 2> modernScores() {
   AnyBallConfig cfg;
   cfg.darkPatches = true;
   cfg.ballRadius_m = 0.05;
   const auto s = runModern(cfg);
   const char* names[3] = {"development (first 18 by name)", "held-out (last 18 by name)", "all 36"};
-  for (int h = 0; h < 3; ++h)
-    std::printf(
-        "modern images, any-colour ball (dark patches on), %s: %ld labelled, tp %ld, fp %ld, fn %ld: precision "
-        "%.3f, recall %.3f, median centre error %.1f px\n",
-        names[h], s[h].tp + s[h].fn, s[h].tp, s[h].fp, s[h].fn, s[h].precision(), s[h].recall(), s[h].medianError());
+  const char* labels[2] = {"published labels", "fixed labels"};
+  for (int l = 0; l < 2; ++l)
+    for (int h = 0; h < 3; ++h)
+      std::printf(
+          "modern images, any-colour ball (dark patches on), %s, %s: %ld labelled, tp %ld, fp %ld, fn %ld: "
+          "precision %.3f, recall %.3f, median centre error %.1f px\n",
+          labels[l], names[h], s[l][h].tp + s[l][h].fn, s[l][h].tp, s[l][h].fp, s[l][h].fn, s[l][h].precision(),
+          s[l][h].recall(), s[l][h].medianError());
   return s;
 }
 
 TEST(AnyBall, ModernBlackAndWhiteBall) {
   const auto s = modernScores();
-  EXPECT_EQ(s[2].tp + s[2].fn, 42);
+  EXPECT_EQ(s[0][2].tp + s[0][2].fn, 42);
+  EXPECT_EQ(s[1][2].tp + s[1][2].fn, 40);
   // The target is recall 0.7 and precision 0.8; this version reaches the precision but NOT the
   // recall (measured on all 36: recall 0.595, precision 0.926, 25 of 42 found, 2 false; development
   // half 0.714 / 1.000, held-out half 0.476 / 0.833; docs/detection.md). The version before (no
@@ -78,19 +91,24 @@ TEST(AnyBall, ModernBlackAndWhiteBall) {
   // 0.31 / 0.72. The bounds below guard the measured level against regressions (recall: the measured
   // 25 of 42 minus one ball). One label file
   // (eliza_kickoff_not_facing_natural_light_242_upper) has three robots as class 0 and its ball as
-  // class 1: those three "balls" cannot be found. Scored with one percept per frame (the best ball);
+  // class 1: those three "balls" cannot be found. With that file fixed (tests/naovi/labels/
+  // README-label-fixes.md) there are 40 balls: recall 0.625 (25 of 40), precision 0.926; that image's
+  // real ball, large and blurred on the centre line, is not found. Scored with one percept per frame (the best ball);
   // scoring every accepted ball (balls()) measured recall 0.595, precision 0.714 (25 found, 10 false).
-  EXPECT_GE(s[2].recall(), 0.57);
-  EXPECT_GE(s[2].precision(), 0.8);
-  EXPECT_GE(s[1].recall(), 0.35) << "held-out half";
+  EXPECT_GE(s[0][2].recall(), 0.57);
+  EXPECT_GE(s[0][2].precision(), 0.8);
+  EXPECT_GE(s[0][1].recall(), 0.35) << "held-out half";
+  EXPECT_GE(s[1][2].recall(), 0.6) << "fixed labels";  // 25 of 40 minus one ball
+  EXPECT_GE(s[1][2].precision(), 0.8) << "fixed labels";
 }
 
-// The target: NOT MET (measured recall 0.595, precision 0.926 on all 36; development half
-// 0.714 / 1.000, held-out half 0.476 / 0.833), so disabled; run with --gtest_also_run_disabled_tests.
+// The target, on the fixed labels: NOT MET (measured recall 0.625, precision 0.926 on all 36;
+// development half 0.789 / 1.000, held-out half 0.476 / 0.833; with the published labels recall 0.595),
+// so disabled; run with --gtest_also_run_disabled_tests.
 TEST(AnyBall, DISABLED_ModernRecallAtLeast70PercentPrecisionAtLeast80Percent) {
   const auto s = modernScores();
-  EXPECT_GE(s[2].recall(), 0.7);
-  EXPECT_GE(s[2].precision(), 0.8);
+  EXPECT_GE(s[1][2].recall(), 0.7);
+  EXPECT_GE(s[1][2].precision(), 0.8);
 }
 
 TEST(AnyBall, WhiteBallOnARenderedFieldAndLinesAreNotBalls) {

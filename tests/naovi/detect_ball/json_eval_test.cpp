@@ -77,6 +77,34 @@ TEST(Eval, YoloLabelsParseAndBadLinesAreNamed) {
   EXPECT_THROW(parseYoloLabels("x 0.5 0.5 0.1 0.1\n", "l.txt"), LabelError);
 }
 
+TEST(Eval, LabelFixesArePermutationsAndBadLinesAreNamed) {
+  const auto fx = parseLabelFixes("# comment\nimg_a 0>1 1>0  # swapped\n\nimg_b 1>2 2>3 3>1\n", "f.txt");
+  ASSERT_EQ(fx.size(), 2u);
+  std::vector<YoloBox> b{{0, 0.5, 0.5, 0.1, 0.1}, {1, 0.2, 0.2, 0.1, 0.1}, {2, 0.3, 0.3, 0.1, 0.1}};
+  EXPECT_TRUE(applyLabelFixes(fx, "img_a", b));
+  EXPECT_EQ(b[0].cls, 1);
+  EXPECT_EQ(b[1].cls, 0);
+  EXPECT_EQ(b[2].cls, 2);
+  EXPECT_FALSE(applyLabelFixes(fx, "img_c", b));
+  EXPECT_EQ(b[0].cls, 1);
+  EXPECT_TRUE(applyLabelFixes(fx, "img_b", b));
+  EXPECT_EQ(b[0].cls, 2);
+  EXPECT_EQ(b[2].cls, 3);
+  try {
+    parseLabelFixes("img_a 0>1 1>0\nimg_b 0>1\n", "f.txt");  // class 1 would get two classes' labels
+    FAIL();
+  } catch (const LabelError& e) {
+    EXPECT_NE(std::string(e.what()).find("f.txt line 2: not a permutation"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parseLabelFixes("img_a\n", "f.txt"), LabelError);
+  EXPECT_THROW(parseLabelFixes("img_a 0-1\n", "f.txt"), LabelError);
+  EXPECT_THROW(parseLabelFixes("img_a 0>x\n", "f.txt"), LabelError);
+  EXPECT_THROW(parseLabelFixes("img_a 0>1 0>2 1>0\n", "f.txt"), LabelError);
+  EXPECT_THROW(parseLabelFixes("img_a 0>1 1>0\nimg_a 2>3 3>2\n", "f.txt"), LabelError);
+  EXPECT_THROW(parseLabelFixes("img_a 0>1 1>1\n", "f.txt"), LabelError);
+  EXPECT_THROW(readLabelFixes("/nonexistent/fixes.txt"), LabelError);
+}
+
 TEST(Eval, YoloMatchingCountsTpFpFn) {
   std::map<int, ClassScore> s;
   const std::vector<YoloBox> labels{{0, 0.5, 0.5, 0.1, 0.1}, {2, 0.2, 0.8, 0.02, 0.04}};
