@@ -30,6 +30,7 @@
 #include "naovi/color/lut.h"
 #include "naovi/detect/json.h"
 #include "naovi/detect/pipeline.h"
+#include "naovi/detect/robots.h"
 #include "naovi/geometry/camera_model.h"
 #include "naovi/scan/field_boundary.h"
 #include "naovi/scan/scanlines.h"
@@ -49,6 +50,7 @@ class NaoViModule : public naokit::Module {
     const auto& p = params();
     lutPath_ = naokit::modules::pathParam(p, "lut");
     if (lutPath_.empty()) throw naokit::ModuleError("module " + name() + ": parameter 'param.lut' is required");
+    viewsPath_ = naokit::modules::pathParam(p, "robot_views");
     const std::string cams = p.getString("camera", "both");
     if (cams == "both") {
       cams_ = {naovi::CameraId::Top, naovi::CameraId::Bottom};
@@ -98,6 +100,14 @@ class NaoViModule : public naokit::Module {
     cube_ = dynamic_cast<const naovi::color::CubeLut*>(lut_.get());
     const int green = lut_->findClass("green");
     if (green == 0) throw naokit::ModuleError("module " + name() + ": LUT " + lutPath_ + " has no class 'green'");
+    if (!viewsPath_.empty()) {
+      try {
+        views_ =
+            std::make_shared<naovi::detect::RobotViewClassifier>(naovi::detect::RobotViewClassifier::load(viewsPath_));
+      } catch (const std::exception& e) {
+        throw naokit::ModuleError("module " + name() + ": param.robot_views: " + e.what());
+      }
+    }
     boundaryCfg_.greenClass = static_cast<scan::ClassIndex>(green);
     if (poseSource_ == "auto" || poseSource_ == "joints") {
       try {
@@ -345,6 +355,7 @@ class NaoViModule : public naokit::Module {
         naovi::detect::PipelineConfig cfg;
         cfg.scan = scanCfg_;
         cfg.boundary = boundaryCfg_;
+        cfg.robotViews = views_;
         pc.pipeline = std::make_unique<naovi::detect::Pipeline>(img.width, img.height, *lut_, cfg);
         pc.pipeW = img.width;
         pc.pipeH = img.height;
@@ -377,7 +388,8 @@ class NaoViModule : public naokit::Module {
 
   static constexpr std::size_t kPerceptsBytes = 16384;
   bool detect_ = true;
-  std::string lutPath_, poseSource_, lens_, urdfDir_, nao_;
+  std::string lutPath_, viewsPath_, poseSource_, lens_, urdfDir_, nao_;
+  std::shared_ptr<const naovi::detect::RobotViewClassifier> views_;  // param.robot_views; null: views unknown
   std::vector<naovi::CameraId> cams_;
   Eigen::Vector3d fixedPos_{0, 0, 0.5};
   double fixedYaw_ = 0, fixedPitch_ = 0.25, fixedRoll_ = 0;

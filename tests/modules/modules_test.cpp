@@ -27,6 +27,7 @@
 #include "naokit/memory/memory.h"
 #include "naovi/color/lut.h"
 #include "naovi/detect/json.h"
+#include "naovi/detect/robots.h"
 #include "naovi/geometry/camera_model.h"
 #include "naovi/render/renderer.h"
 #include "naovi/scan/field_boundary.h"
@@ -610,6 +611,50 @@ TEST(NaoViModule, OutputOnRenderedFramesEqualsTheLibrary) {
   b.shutdown();
   std::remove(logPath.c_str());
   std::remove(lutPath.c_str());
+}
+
+// A robot view model (param.robot_views) is loaded at init; a file that is not one stops the start
+// with the file's own error.
+TEST(NaoViModule, RobotViewModelIsLoadedOrItsErrorNamed) {
+  const std::string lutPath = std::string(NAOKIT_SOURCE_DIR) + "/data/luts/field2009.lut";
+  const std::string good = tmp("views-good.txt"), bad = tmp("views-bad.txt");
+  {
+    std::vector<naovi::detect::RobotFeatures> f(6);
+    std::vector<naovi::detect::RobotPercept::View> l;
+    for (int i = 0; i < 6; ++i) {
+      f[i].aspect = 0.5 + 0.5 * (i % 3);
+      l.push_back(static_cast<naovi::detect::RobotPercept::View>(1 + i % 3));
+    }
+    naovi::detect::RobotViewClassifier c;
+    c.train(f, l, 3);
+    c.save(good);
+    std::ofstream(bad) << "naokit-robot-views 1\nfeatures 8\nmean 1 2 3\n";
+  }
+  auto conf = [&](const std::string& views, const char* tag) {
+    return "[broker]\ninstance = " + instance(tag) + "\ncontrol_socket = false\n[thread vision]\nperiod_ms = 50\n" +
+           "[module naovi]\nlibrary = " NAOVI_MODULE "\nthread = vision\nparam.lut = " + lutPath +
+           "\nparam.robot_views = " + views + "\n";
+  };
+  {
+    naokit::Broker b(naokit::parseConfig(conf(good, "vg"), "vg.conf"), modtest::quietBroker());
+    b.load();
+    EXPECT_NO_THROW(b.start());
+    b.shutdown();
+  }
+  {
+    naokit::Broker b(naokit::parseConfig(conf(bad, "vb"), "vb.conf"), modtest::quietBroker());
+    b.load();
+    try {
+      b.start();
+      ADD_FAILURE() << "a bad view model did not stop the start";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("param.robot_views: " + bad + " line 3: mean"), std::string::npos)
+          << e.what();
+    }
+    b.shutdown();
+  }
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
 }
 
 // ---- the camera module on a replayed recording drives an event-driven vision thread ----------------

@@ -19,6 +19,7 @@
 #include "naovi/detect/any_ball.h"
 #include "naovi/detect/json.h"
 #include "naovi/detect/pipeline.h"
+#include "naovi/detect/robots.h"
 #include "naovi/yuv.h"
 
 namespace {
@@ -29,7 +30,7 @@ int usage(FILE* f) {
   std::fprintf(f,
                "usage: naovi detect --input INPUT [--lut FILE] [--json OUT.jsonl] [--annotate DIR]\n"
                "                    [--ball orange|any|both] [--dark-patches] [--no-camera] [--max-frames N]\n"
-               "                    [--verbose]\n"
+               "                    [--views MODEL] [--verbose]\n"
                "                    [--format yuyv|uyvy --width W --height H]\n"
                "Runs the NaoVi pipeline (horizon, field boundary, scanlines, blobs, ball, goals, lines, ...) on\n"
                "every frame of INPUT (a B-Human 2009 log, raw YUV422, PNG, JPEG or a directory of them) and\n"
@@ -38,6 +39,8 @@ int usage(FILE* f) {
                "is flagged invalid run without one; --no-camera: never). --lut defaults to\n"
                "data/luts/field2009.lut. --ball any: the any-colour ball detector instead of the orange one\n"
                "(--dark-patches: the modern black-and-white ball); both: any-colour when no orange ball is seen.\n"
+               "--views MODEL: a robot view model (`naovi train-views`); without it every robot's view is\n"
+               "\"unknown\".\n"
                "--annotate DIR writes DIR/frame_NNN.png with the boundary (yellow), ball (cyan), goal posts\n"
                "(magenta) and lines (blue). Progress on stderr; --verbose adds every ball candidate and why it\n"
                "was rejected.\n");
@@ -111,7 +114,7 @@ std::string baseName(const std::string& s) {
 
 int run(int argc, char** argv) {
   try {
-    std::string input, lutPath = "data/luts/field2009.lut", jsonPath, annotateDir, ballMode = "orange";
+    std::string input, lutPath = "data/luts/field2009.lut", jsonPath, annotateDir, ballMode = "orange", viewsPath;
     bool noCamera = false, darkPatches = false, verbose = false;
     long maxFrames = -1;
     camera::ReplayOptions ro;
@@ -129,6 +132,8 @@ int run(int argc, char** argv) {
         annotateDir = value();
       else if (a == "--ball")
         ballMode = value();
+      else if (a == "--views")
+        viewsPath = value();
       else if (a == "--dark-patches")
         darkPatches = true;
       else if (a == "--verbose")
@@ -156,6 +161,9 @@ int run(int argc, char** argv) {
     if (::stat(lutPath.c_str(), &st) != 0)
       throw std::invalid_argument(lutPath + ": no such LUT file (give --lut FILE)");
     const auto lut = color::loadLut(lutPath);
+    detect::PipelineConfig pcfg;
+    if (!viewsPath.empty())
+      pcfg.robotViews = std::make_shared<detect::RobotViewClassifier>(detect::RobotViewClassifier::load(viewsPath));
     auto src = camera::openFrameSource(input, ro);
     for (const auto& is : src->issues())
       std::fprintf(stderr, "naovi detect: %s (byte %zu): %s\n", is.file.c_str(), is.offset, is.message.c_str());
@@ -185,7 +193,7 @@ int run(int argc, char** argv) {
         continue;
       }
       if (!pipeline || f.width != pw || f.height != ph) {
-        pipeline = std::make_unique<detect::Pipeline>(f.width, f.height, *lut);
+        pipeline = std::make_unique<detect::Pipeline>(f.width, f.height, *lut, pcfg);
         pw = f.width;
         ph = f.height;
       }

@@ -34,6 +34,8 @@
 
 namespace naovi::detect {
 
+class RobotViewClassifier;  // detect/robots.h
+
 enum class Stage : std::uint8_t { Horizon, Boundary, Scanlines, Blobs, Ball, Goals, Lines, Robots, Sonar };
 inline constexpr int kStageCount = 9;
 const char* toString(Stage s);  // "horizon", "boundary", ...
@@ -50,6 +52,8 @@ struct PipelineConfig {
   scan::FieldBoundaryConfig boundary;  // greenClass is set from the LUT
   BallConfig ball;
   bool goals = true, lines = true, robots = true, sonar = true;  // stages of the other detectors
+  // A trained view model (RobotViewClassifier::load); null: every robot's view is Unknown.
+  std::shared_ptr<const RobotViewClassifier> robotViews;
 };
 
 struct StageTimes {

@@ -103,6 +103,17 @@ class RobotViewClassifier {
   // The centres as text (one line each: view, then the de-normalised feature vector).
   std::string describe() const;
 
+  // A trained classifier as text and back (docs/detection-lines-robots.md, "View model files"):
+  // "naokit-robot-views 1", then "features 8", "mean" and "scale" lines of 8 numbers, and one
+  // "centre VIEW" line of 8 z-scored numbers per cluster; '#' starts a comment. Reading checks the
+  // version, the feature count, every number (finite; scales positive) and the view names, and
+  // throws std::runtime_error naming the file and line. Saving an untrained classifier throws
+  // std::logic_error.
+  std::string toText() const;
+  static RobotViewClassifier fromText(const std::string& text, const std::string& name);
+  void save(const std::string& path) const;
+  static RobotViewClassifier load(const std::string& path);
+
  private:
   std::array<double, RobotFeatures::kDims> mean_{}, scale_{};
   std::vector<std::array<double, RobotFeatures::kDims>> centres_;

@@ -178,7 +178,7 @@ __attribute__((noinline)) void Pipeline::runLines() {
 #endif
 }
 
-__attribute__((noinline)) void Pipeline::runRobots() { others_->robots.detect(ctx_, percepts_); }
+__attribute__((noinline)) void Pipeline::runRobots() { others_->robots.detect(ctx_, percepts_, cfg_.robotViews.get()); }
 
 __attribute__((noinline)) void Pipeline::runSonar() {
   // 36 bins of 5 degrees over the camera's +-90 degrees around the robot's x axis.

@@ -7,6 +7,7 @@
 #include "naovi/color/lut.h"
 #include "naovi/detect/context.h"
 #include "naovi/geometry/camera_model.h"
+#include "naovi/render/class_lut.h"
 #include "naovi/render/renderer.h"
 #include "naovi/scan/classifier.h"
 #include "naovi/scan/field_boundary.h"
@@ -22,15 +23,7 @@ inline geometry::CameraModel v3Camera(double yaw, double pitch, double roll = 0,
 }
 
 // A BitLut with boxes around the renderer's class colours (what a calibration would give).
-inline color::BitLut renderLut() {
-  color::BitLut lut;
-  lut.setBox(lut.findClass("green"), 40, 160, 80, 120, 65, 105);
-  lut.setBox(lut.findClass("white"), 170, 255, 110, 150, 105, 150);
-  lut.setBox(lut.findClass("orange"), 60, 220, 0, 80, 170, 255);
-  lut.setBox(lut.findClass("red"), 40, 120, 85, 125, 190, 240);
-  lut.setBox(lut.findClass("robotblue"), 30, 100, 155, 200, 95, 125);
-  return lut;
-}
+inline color::BitLut renderLut() { return render::classBoxLut(); }
 
 struct ScannedFrame {
   render::Scene scene;

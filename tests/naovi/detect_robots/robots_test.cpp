@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../detect_lines/frame_fixture.h"
+#include "naovi/render/robot_view_samples.h"
 #include "naovi/render/robot_views.h"
 
 namespace naovi::detect {
@@ -48,68 +49,7 @@ std::unique_ptr<ScannedFrame> robotFrame(const render::Scene& scene, const geome
   return f;
 }
 
-RobotPercept::View viewOf(double angle) {
-  if (angle < 30 * kPi / 180) return RobotPercept::View::Front;
-  if (angle > 150 * kPi / 180) return RobotPercept::View::Back;
-  if (angle > 60 * kPi / 180 && angle < 120 * kPi / 180) return RobotPercept::View::Lateral;
-  return RobotPercept::View::Unknown;  // in between: not used for training or rates
-}
-
-struct Sample {
-  RobotFeatures features;
-  RobotPercept::View view;
-  double distance;
-};
-
-// One robot per frame, in front of an observer somewhere on the field, at 1 to 3 m, with a random
-// facing; the detected candidate nearest to the truth (within 0.4 m on the ground) is the sample.
-std::vector<Sample> makeSamples(std::uint32_t seed, int frames, int* detected = nullptr, int* visible = nullptr,
-                                std::vector<double>* footErrors = nullptr) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uni(0, 1);
-  RobotDetector det;
-  std::vector<Sample> out;
-  for (int i = 0; i < frames; ++i) {
-    render::Scene s;
-    s.hasBall = false;
-    s.observer = Eigen::Vector3d(-2 + 2.5 * uni(rng), -1 + 2 * uni(rng), (uni(rng) - 0.5) * 1.0);
-    s.effects.noiseSigma = 2;
-    s.effects.seed = seed + static_cast<std::uint32_t>(i);
-    const double dist = 1.0 + 2.0 * uni(rng), bearing = (uni(rng) - 0.5) * 0.4;
-    const double a = s.observer.z() + bearing;
-    render::PosedRobot r;
-    r.position = s.observer.head<2>() + dist * Eigen::Vector2d(std::cos(a), std::sin(a));
-    r.team = uni(rng) < 0.5 ? render::Red : render::RobotBlue;
-    // Facings spread over the three views and the angles between them.
-    const double toObserver = a + kPi;
-    r.heading = toObserver + (uni(rng) - 0.5) * 2 * kPi;
-    const auto cam = v3Camera(0, std::atan2(0.45, dist));
-    std::vector<render::PaintedRobot> painted;
-    const auto f = robotFrame(s, cam, {r}, painted);
-    ContextView cv(*f);
-    Percepts p;
-    det.detect(cv.ctx, p);
-    if (painted[0].markerPixels < 30) continue;
-    if (visible) ++*visible;
-    const Eigen::Vector2d truth = painted[0].truth.robot.head<2>();
-    int best = -1;
-    double bestD = 0.4;
-    for (std::size_t k = 0; k < p.robots.size(); ++k) {
-      if (!p.robots[k].ground.valid) continue;
-      const double d = (p.robots[k].ground.position - truth).norm();
-      const bool team = (p.robots[k].team == RobotPercept::Team::Red) == (r.team == render::Red);
-      if (team && d < bestD) {
-        bestD = d;
-        best = static_cast<int>(k);
-      }
-    }
-    if (best < 0) continue;
-    if (detected) ++*detected;
-    if (footErrors) footErrors->push_back(bestD / dist);
-    out.push_back({det.candidates()[best].features, viewOf(painted[0].viewAngle), dist});
-  }
-  return out;
-}
+using render::RobotViewSample;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -123,13 +63,14 @@ TEST(Robots, DetectionOnRenderedFrames) {
 #else
   const int frames = 60;
 #endif
-  int detected = 0, visible = 0;
+  render::RobotViewSampleCounts n;
   std::vector<double> errors;
-  makeSamples(11, frames, &detected, &visible, &errors);
+  for (const RobotViewSample& s : render::renderRobotViewSamples(11, frames, &n)) errors.push_back(s.footError);
   std::printf("robots: %d visible, %d detected with the right team; foot error median %.1f %% of the distance\n",
-              visible, detected, 100 * median(errors));
-  ASSERT_GE(visible, frames / 2);
-  EXPECT_GE(detected, 0.9 * visible);
+              n.visible, n.detected, 100 * median(errors));
+  ASSERT_EQ(n.frames, frames);
+  ASSERT_GE(n.visible, frames / 2);
+  EXPECT_GE(n.detected, 0.9 * n.visible);
   EXPECT_LE(median(errors), 0.08);  // about the error of a foot row off by a few pixels at 0.45 m height
 }
 
@@ -167,15 +108,17 @@ TEST(Robots, ViewsByKMeansOnSeparateImages) {
 #else
   const int trainFrames = 200, testFrames = 150;
 #endif
-  auto keep = [](std::vector<Sample> v) {
-    v.erase(std::remove_if(v.begin(), v.end(), [](const Sample& s) { return s.view == RobotPercept::View::Unknown; }),
+  auto keep = [](std::vector<RobotViewSample> v) {
+    v.erase(std::remove_if(v.begin(), v.end(),
+                           [](const RobotViewSample& s) { return s.view == RobotPercept::View::Unknown; }),
             v.end());
     return v;
   };
-  const std::vector<Sample> train = keep(makeSamples(1001, trainFrames)), test = keep(makeSamples(2002, testFrames));
+  const std::vector<RobotViewSample> train = keep(render::renderRobotViewSamples(1001, trainFrames)),
+                                     test = keep(render::renderRobotViewSamples(2002, testFrames));
   std::vector<RobotFeatures> tf;
   std::vector<RobotPercept::View> tl;
-  for (const Sample& s : train) {
+  for (const RobotViewSample& s : train) {
     tf.push_back(s.features);
     tl.push_back(s.view);
   }
@@ -183,7 +126,8 @@ TEST(Robots, ViewsByKMeansOnSeparateImages) {
     RobotViewClassifier c;
     c.train(tf, tl, k);
     int confusion[4][4] = {};
-    for (const Sample& s : test) ++confusion[static_cast<int>(s.view)][static_cast<int>(c.classify(s.features))];
+    for (const RobotViewSample& s : test)
+      ++confusion[static_cast<int>(s.view)][static_cast<int>(c.classify(s.features))];
     std::printf("k-means, k = %d, %zu training and %zu test samples; rows truth, columns result:\n", k, train.size(),
                 test.size());
     std::printf("%10s %8s %8s %8s %8s\n", "", "unknown", "front", "back", "lateral");
@@ -204,7 +148,53 @@ TEST(Robots, ViewsByKMeansOnSeparateImages) {
     if (k == 3) {
       EXPECT_GE(correct, 0.4 * total);  // above chance (1/3); three clusters need not fall on three views
     }
+    // The model file gives back the same classifier: the same views for every test sample.
+    const RobotViewClassifier loaded = RobotViewClassifier::fromText(c.toText(), "model");
+    EXPECT_EQ(loaded.clusters(), k);
+    EXPECT_EQ(loaded.describe(), c.describe());
+    for (const RobotViewSample& s : test) ASSERT_EQ(loaded.classify(s.features), c.classify(s.features));
   }
+}
+
+TEST(Robots, ViewModelFilesAreCheckedAndErrorsNamed) {
+  std::vector<RobotFeatures> f(9);
+  std::vector<RobotPercept::View> l;
+  for (int i = 0; i < 9; ++i) {
+    f[i].aspect = 0.5 + 0.5 * (i % 3);
+    f[i].density = 0.2 + 0.1 * i;
+    l.push_back(static_cast<RobotPercept::View>(1 + i % 3));
+  }
+  RobotViewClassifier c;
+  EXPECT_THROW(c.toText(), std::logic_error);
+  c.train(f, l, 3);
+  const std::string good = c.toText();
+  EXPECT_EQ(RobotViewClassifier::fromText(good, "m").clusters(), 3);
+  auto expectError = [](const std::string& text, const std::string& what) {
+    try {
+      RobotViewClassifier::fromText(text, "m.txt");
+      ADD_FAILURE() << "no error for: " << what;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  auto replaceLine = [&](const std::string& key, const std::string& line) {
+    std::string t = good;
+    const auto a = t.find("\n" + key) + 1;
+    return t.replace(a, t.find('\n', a) - a, line);
+  };
+  expectError("", "empty file");
+  expectError("naokit-lut 1 bits\n", "m.txt line 1: not a robot view model");
+  expectError("naokit-robot-views 2\n", "m.txt line 1: version 2");
+  expectError(replaceLine("features", "features 7"), "line 3: features");
+  expectError(replaceLine("mean", "mean 1 2 3"), "line 4: mean: expected 8 numbers, got 3");
+  expectError(replaceLine("mean", "mean 1 2 3 4 5 6 7 x"), "'x' is not a finite number");
+  expectError(replaceLine("mean", "mean 1 2 3 4 5 6 7 8 9"), "more than 8 numbers");
+  expectError(replaceLine("scale", "scale 1 1 1 1 1 1 1 0"), "line 5: scale: every scale must be positive");
+  expectError(replaceLine("centre", "centre sideways 0 0 0 0 0 0 0 0"), "view 'sideways'");
+  expectError(replaceLine("centre", "colour 0 0 0 0 0 0 0 0"), "unknown key 'colour'");
+  expectError(replaceLine("mean", "# no mean"), "missing 'mean' line");
+  expectError(replaceLine("centre", "# one centre fewer"), "2 centres");
+  EXPECT_THROW(RobotViewClassifier::load("/nonexistent/views.txt"), std::runtime_error);
 }
 
 TEST(Robots, OwnBodyAtTheImageBottomIsNoRobot) {
