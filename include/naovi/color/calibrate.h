@@ -42,6 +42,10 @@ struct CalibrationOptions {
   // 99.9 % quantile of the chi distribution with 3 degrees of freedom is 4.03).
   float maxMahalanobis = 4.0f;
   float minVariance = 4.0f;  // added to each cluster's variances (YUV units squared)
+  // Standard deviation of the light factor s in the shading model (a surface's colour scales as
+  // s * (Y, U - 128, V - 128)): each class cluster is widened along that direction to it. Negative:
+  // measured on the ground class's pixels (CalibrationResult::lightSpread); 0: no shading model.
+  float lightSpread = -1.0f;
   int maxIterations = 30;
   double epsilon = 0.05;            // k-means stops when centroids move less than this
   double minGroundFraction = 0.05;  // fewer pixels in the ground class's hue sector: "no green" error
@@ -54,6 +58,7 @@ struct CalibrationResult {
   CubeLut cube;
   BitLut bits;
   long pixels = 0;                 // pixels clustered
+  double lightSpread = 0;          // the shading model's spread, as used
   int iterations = 0;              // k-means iterations used (cv::kmeans does not report them: the limit)
   double seconds = 0;              // wall time of calibrate()
   std::vector<std::string> notes;  // e.g. "class yellow: cluster drifted, left empty"

@@ -39,6 +39,103 @@ int classIndexByName(const std::vector<ColorClass>& classes, const std::string& 
   return -1;
 }
 
+// Weighted zeroth, first and second moments of pixels in YUV.
+struct Moments {
+  double n = 0, s[3] = {0, 0, 0}, ss[6] = {0, 0, 0, 0, 0, 0};  // ss: yy yu yv uu uv vv
+  void add(const std::array<std::uint8_t, 3>& p, double wt) {
+    const double x[3] = {static_cast<double>(p[0]), static_cast<double>(p[1]), static_cast<double>(p[2])};
+    n += wt;
+    for (int a = 0, i = 0; a < 3; ++a) {
+      s[a] += wt * x[a];
+      for (int b = a; b < 3; ++b) ss[i++] += wt * x[a] * x[b];
+    }
+  }
+};
+
+struct Gauss {
+  double m[3] = {0, 0, 0};
+  double cov[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // with minVariance on the diagonal
+  double inv[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double logPrior = -1e300;
+  double logNorm = -1e300;  // logPrior - 0.5 log det
+  double d2(const double* x) const {
+    const double d[3] = {x[0] - m[0], x[1] - m[1], x[2] - m[2]};
+    double r = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) r += d[a] * inv[a * 3 + b] * d[b];
+    return r;
+  }
+};
+
+void setCovariance(Gauss& g, const cv::Matx33d& c) {
+  const cv::Matx33d inv = c.inv(cv::DECOMP_CHOLESKY);
+  for (int a = 0; a < 9; ++a) g.cov[a] = c.val[a], g.inv[a] = inv.val[a];
+  g.logNorm = g.logPrior - 0.5 * std::log(std::max(1e-12, cv::determinant(c)));
+}
+
+// The Gaussian of a cluster from its moments; its prior is its share of the `total` pixels.
+Gauss toGauss(const Moments& mo, double total, double minVariance) {
+  Gauss g;
+  const double n = std::max(1e-9, mo.n);
+  for (int a = 0; a < 3; ++a) g.m[a] = mo.s[a] / n;
+  cv::Matx33d c;
+  for (int a = 0, i = 0; a < 3; ++a)
+    for (int b = a; b < 3; ++b, ++i) c(a, b) = c(b, a) = mo.ss[i] / n - g.m[a] * g.m[b];
+  for (int a = 0; a < 3; ++a) c(a, a) += minVariance;
+  g.logPrior = std::log(std::max(1.0, mo.n) / total);
+  setCovariance(g, c);
+  return g;
+}
+
+// A surface under less (or more) light keeps its hue and its ratio of chroma to luminance: its colour
+// is s * (Y, U - 128, V - 128) for a light factor s around 1. So the ball's shaded side is the ball's
+// colour scaled towards black, not another colour; k-means, which cuts clusters at the midplane to
+// their neighbours, hands it to whatever cluster is nearer (red, none). Each class cluster's variance
+// along its direction from black is raised to at least spread^2 |m|^2 (s with standard deviation
+// spread), the light's variation measured on the ground (lightSpread). Raised to, not added: where
+// k-means kept a cluster's shading, its pixels already show it.
+void widenForShading(Gauss& g, double spread) {
+  const double v[3] = {g.m[0], g.m[1] - 128.0, g.m[2] - 128.0};
+  const double len2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  if (spread <= 0 || len2 <= 0) return;
+  double along = 0;  // the variance along v/|v| now
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) along += v[a] * g.cov[a * 3 + b] * v[b] / len2;
+  const double extra = spread * spread * len2 - along;
+  if (extra <= 0) return;
+  cv::Matx33d c;
+  for (int a = 0; a < 9; ++a) c.val[a] = g.cov[a] + extra * v[a / 3] * v[a % 3] / len2;
+  setCovariance(g, c);
+}
+
+// The light's variation over the frames: the robust standard deviation (interquartile range / 1.349)
+// of s = (x . m) / (m . m) over the ground class's pixels x, m their mean (both from black, chroma
+// about 128): the ground is the one surface seen everywhere, in every light of the scene.
+double lightSpread(const std::vector<std::array<std::uint8_t, 3>>& px, const cv::Mat& labels,
+                   const std::vector<Centroid>& cents, int groundIdx) {
+  const int K = static_cast<int>(cents.size());
+  auto isGround = [&](std::size_t i) {
+    return cents[K == 1 ? 0 : labels.at<int>(static_cast<int>(i))].cls == groundIdx;
+  };
+  double m[3] = {0, 0, 0};
+  long cnt = 0;
+  for (std::size_t i = 0; i < px.size(); ++i)
+    if (isGround(i)) {
+      ++cnt;
+      for (int a = 0; a < 3; ++a) m[a] += px[i][a] - (a ? 128.0 : 0.0);
+    }
+  if (cnt < 4) return 0;
+  for (double& x : m) x /= static_cast<double>(cnt);
+  const double mm = m[0] * m[0] + m[1] * m[1] + m[2] * m[2];
+  if (mm <= 0) return 0;
+  std::vector<double> s;
+  s.reserve(static_cast<std::size_t>(cnt));
+  for (std::size_t i = 0; i < px.size(); ++i)
+    if (isGround(i)) s.push_back((px[i][0] * m[0] + (px[i][1] - 128.0) * m[1] + (px[i][2] - 128.0) * m[2]) / mm);
+  std::sort(s.begin(), s.end());
+  return (s[s.size() * 3 / 4] - s[s.size() / 4]) / 1.349;
+}
+
 }  // namespace
 
 std::vector<NominalColour> CalibrationOptions::nominal2009() {
@@ -287,46 +384,24 @@ CalibrationResult calibrate(const std::vector<ImageView>& frames, const Calibrat
       cents[k].cls = 0;
     }
   }
+
+  // 4. The mixture. Each cluster is modelled as a Gaussian: its k-means pixels' mean and covariance
+  // in YUV, widened by minVariance on the diagonal for the cells' width and noise, and widened along
+  // its shading direction to the light's variation (see widenForShading).
+  report(0.65, "mixture");
+  std::vector<Gauss> gs(K);
+  std::vector<Moments> mom(K);
+  for (std::size_t i = 0; i < n; ++i) mom[K == 1 ? 0 : labels.at<int>(static_cast<int>(i))].add(px[i], 1.0);
+  for (int k = 0; k < K; ++k) gs[k] = toGauss(mom[k], static_cast<double>(n), opt.minVariance);
+  res.lightSpread = opt.lightSpread >= 0 ? opt.lightSpread : lightSpread(px, labels, cents, groundIdx);
+  for (int k = 0; k < K; ++k)
+    if (cents[k].cls > 0) widenForShading(gs[k], res.lightSpread);
   res.centroids = cents;
 
-  // 4. The cube. Each cluster is modelled as a Gaussian (its pixels' mean and covariance in YUV, the
-  // covariance widened by minVariance on the diagonal for the cells' width and noise); every cell takes
-  // the class of the cluster under which it is most likely (log prior + log density, as the
-  // classification step of a Gaussian mixture), and none when its Mahalanobis distance from that
-  // cluster is above maxMahalanobis.
+  // 5. The cube: every cell takes the class of the cluster under which it is most likely (log prior +
+  // log density, the classification step of a Gaussian mixture), and none when its Mahalanobis
+  // distance from that cluster is above maxMahalanobis.
   report(0.7, "table");
-  struct Gauss {
-    double m[3];
-    double inv[9];
-    double logNorm;  // log prior - 0.5 log det
-  };
-  std::vector<Gauss> gs(K);
-  {
-    std::vector<std::array<double, 9>> cov(K, std::array<double, 9>{});
-    std::vector<std::array<double, 3>> mean(K, std::array<double, 3>{});
-    for (std::size_t i = 0; i < n; ++i) {
-      const int k = K == 1 ? 0 : labels.at<int>(static_cast<int>(i));
-      for (int a = 0; a < 3; ++a) mean[k][a] += px[i][a];
-    }
-    for (int k = 0; k < K; ++k)
-      for (int a = 0; a < 3; ++a) mean[k][a] /= std::max<long>(1, cents[k].count);
-    for (std::size_t i = 0; i < n; ++i) {
-      const int k = K == 1 ? 0 : labels.at<int>(static_cast<int>(i));
-      const double d[3] = {px[i][0] - mean[k][0], px[i][1] - mean[k][1], px[i][2] - mean[k][2]};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) cov[k][a * 3 + b] += d[a] * d[b];
-    }
-    for (int k = 0; k < K; ++k) {
-      cv::Matx33d c;
-      for (int a = 0; a < 9; ++a) c.val[a] = cov[k][a] / std::max<long>(1, cents[k].count);
-      for (int a = 0; a < 3; ++a) c(a, a) += opt.minVariance;
-      const cv::Matx33d inv = c.inv(cv::DECOMP_CHOLESKY);
-      for (int a = 0; a < 9; ++a) gs[k].inv[a] = inv.val[a];
-      for (int a = 0; a < 3; ++a) gs[k].m[a] = mean[k][a];
-      gs[k].logNorm = std::log(std::max(1.0, static_cast<double>(cents[k].count)) / static_cast<double>(n)) -
-                      0.5 * std::log(std::max(1e-12, cv::determinant(c)));
-    }
-  }
   const double maxD2 = static_cast<double>(opt.maxMahalanobis) * opt.maxMahalanobis;
   std::vector<std::uint8_t> cells(CubeLut::kCells, 0);
   for (int yc = 0; yc < CubeLut::kSide; ++yc)
@@ -336,12 +411,8 @@ CalibrationResult calibrate(const std::vector<ImageView>& frames, const Calibrat
         int bi = -1;
         double bs = -1e300, bd2 = 0;
         for (int k = 0; k < K; ++k) {
-          const Gauss& g = gs[k];
-          const double d[3] = {x[0] - g.m[0], x[1] - g.m[1], x[2] - g.m[2]};
-          double d2 = 0;
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) d2 += d[a] * g.inv[a * 3 + b] * d[b];
-          const double sc = g.logNorm - 0.5 * d2;
+          const double d2 = gs[k].d2(x);
+          const double sc = gs[k].logNorm - 0.5 * d2;
           if (sc > bs) bs = sc, bi = k, bd2 = d2;
         }
         if (bd2 <= maxD2)
@@ -350,7 +421,7 @@ CalibrationResult calibrate(const std::vector<ImageView>& frames, const Calibrat
   res.cube = CubeLut(opt.classes);
   res.cube.setCells(std::move(cells));
 
-  // 5. The 3x256 fit, weighted by the pixels seen per cell (plus half a pixel everywhere, so that
+  // 6. The 3x256 fit, weighted by the pixels seen per cell (plus half a pixel everywhere, so that
   // colours not in these frames still count a little).
   report(0.85, "3x256 fit");
   FitOptions fo;

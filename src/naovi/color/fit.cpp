@@ -12,7 +12,7 @@ struct Box {
   double score = 0;
 };
 
-Box bestBox(const CubeLut& cube, int cls, const FitOptions& opt) {
+Box bestBox(const CubeLut& cube, int cls, const FitOptions& opt, const std::vector<char>& taken) {
   constexpr int N = CubeLut::kSide;
   const auto& cells = cube.cells();
   const bool weighted = !opt.weights.empty();
@@ -22,7 +22,7 @@ Box bestBox(const CubeLut& cube, int cls, const FitOptions& opt) {
     for (int u = 0; u < N; ++u)
       for (int v = 0; v < N; ++v) {
         const std::size_t i = (static_cast<std::size_t>(y) << 12) | (static_cast<std::size_t>(u) << 6) | v;
-        const double w = weighted ? opt.weights[i] : 1.0;
+        const double w = taken[i] ? 0.0 : (weighted ? opt.weights[i] : 1.0);
         if (cells[i] == cls) {
           s[i] = w;
           if (w > 0) {
@@ -73,8 +73,9 @@ BitLut fitBitLut(const CubeLut& cube, const FitOptions& options) {
   const int n = cube.classCount();
   std::vector<Box> boxes(n + 1);
   std::vector<double> size(n + 1, 0);
+  std::vector<char> taken(CubeLut::kCells, 0);
   for (int k = 1; k <= n; ++k) {
-    boxes[k] = bestBox(cube, k, options);
+    boxes[k] = bestBox(cube, k, options, taken);
     const Box& b = boxes[k];
     size[k] = static_cast<double>(b.y1 - b.y0 + 1) * (b.u1 - b.u0 + 1) * (b.v1 - b.v0 + 1);
   }
@@ -82,6 +83,15 @@ BitLut fitBitLut(const CubeLut& cube, const FitOptions& options) {
   std::vector<int> prio(n);
   std::iota(prio.begin(), prio.end(), 1);
   std::stable_sort(prio.begin(), prio.end(), [&](int a, int b) { return size[a] < size[b]; });
+  // Refit in that order: a cell inside a box that comes earlier is that box's class whatever this
+  // box says, so it neither gains nor costs this class anything (the fit above counted it).
+  for (int k : prio) {
+    boxes[k] = bestBox(cube, k, options, taken);
+    const Box& b = boxes[k];
+    for (int y = b.y0; y <= b.y1; ++y)
+      for (int u = b.u0; u <= b.u1; ++u)
+        for (int v = b.v0; v <= b.v1; ++v) taken[(static_cast<std::size_t>(y) << 12) | (u << 6) | v] = 1;
+  }
   BitLut lut(cube.classes(), prio);
   for (int k = 1; k <= n; ++k) {
     const Box& b = boxes[k];

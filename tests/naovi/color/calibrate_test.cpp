@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <opencv2/core.hpp>
@@ -70,11 +71,11 @@ TEST(ShippedLuts, CalibratedDefaultAgreesWithBHumansTable) {
     EXPECT_GE(a->recall(a->find("green")), 0.90);
     EXPECT_GE(a->recall(a->find("white")), 0.90);
     EXPECT_GE(a->recall(a->find("blue")), 0.90);
-    // Orange falls short of the 90 % aim (73 % with 3x256, 77 % with 64^3 when this was written):
-    // B-Human's table calls parts of a robot's red arm in front of the camera (frames 30-40) orange,
-    // where this LUT says red, and the shaded underside of the ball goes to red or none. This bound
-    // only guards against getting worse.
-    EXPECT_GE(a->recall(a->find("orange")), 0.70);
+    // Orange falls short of the 90 % aim (79.3 % with 3x256, 81.1 % with 64^3 with the shading model;
+    // 72.9 and 77.0 % before it): B-Human's table calls the lit edge of a robot's red arm in front of
+    // the camera (frames 30-39, 12 % of its orange pixels) orange, where this LUT says red, the
+    // team-marker class. This bound guards against falling back to the LUTs before the shading model.
+    EXPECT_GE(a->recall(a->find("orange")), 0.78);
     EXPECT_GE(pooled(*a), 0.90);
   }
 }
@@ -145,6 +146,62 @@ TEST(Calibration, RecalibratesUnderChangedLight) {
   std::printf("green+white kept: old LUT %.1f %%, recalibrated %.1f %%\n", 100.0 * okBefore / n, 100.0 * okAfter / n);
   EXPECT_GE(static_cast<double>(okAfter) / n, 0.90);
   EXPECT_GT(okAfter, okBefore);
+}
+
+// A synthetic field: green carpet, a white line and a red robot part under light that varies by
+// +-20 % across the frame, and an orange ball whose colour runs from its lit side (s = 1.2) to its
+// shaded underside (s = 0.7): every object's colour is s * (Y, U - 128, V - 128) plus noise.
+// DISABLED: a known limit, not met. k-means gives the shaded side to the red cluster, and widening
+// the orange Gaussian along its shading direction does not take it back: 52 % of it orange with the
+// shading model, 51 % without (docs/calibration.md). Hard reassignment by the mixture fixes this
+// scene but was unstable on the log, so it is not in the calibration.
+TEST(Calibration, DISABLED_TheBallsShadedSideStaysOrange) {
+  const double green[3] = {76, -11, -11}, white[3] = {184, -9, 2}, orange[3] = {127, -38, 48}, red[3] = {80, -16, 41};
+  Image img(640, 240);
+  unsigned seed = 12345;
+  auto noise = [&seed] {
+    seed = seed * 1103515245u + 12345u;
+    return static_cast<int>((seed >> 16) % 7) - 3;
+  };
+  auto put = [&](int x, int r, const double* c, double s) {
+    std::uint8_t* p = img.row(r) + 4 * (x / 2);
+    auto q = [](double v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0)); };
+    p[0] = q(s * c[0] + noise()), p[2] = q(s * c[0] + noise());
+    p[1] = q(128 + s * c[1] + noise()), p[3] = q(128 + s * c[2] + noise());
+  };
+  auto isBall = [](int x, int r) { return x >= 400 && x < 560 && r >= 40 && r < 200; };
+  auto isRed = [](int x, int r) { return x < 160 && r >= 160; };
+  for (int r = 0; r < 240; ++r)
+    for (int x = 0; x < 640; x += 2) {
+      const double light = 0.8 + 0.4 * x / 640.0;
+      if (isBall(x, r))
+        put(x, r, orange, 1.2 - 0.5 * (r - 40) / 160.0);
+      else if (isRed(x, r))
+        put(x, r, red, light);
+      else
+        put(x, r, r >= 100 && r < 120 ? white : green, light);
+    }
+  for (const float spread : {-1.0f, 0.0f}) {
+    CalibrationOptions o;
+    o.lightSpread = spread;
+    const CalibrationResult res = calibrate({img.view()}, o);
+    const ClassImage c = res.cube.classify(img.view());
+    const int orangeIdx = res.cube.findClass("orange"), redIdx = res.cube.findClass("red");
+    long shaded = 0, shadedOrange = 0, redPx = 0, redKept = 0;
+    for (int r = 0; r < 240; ++r)
+      for (int x = 0; x < 640; ++x) {
+        const int k = c.data[r * 640 + x];
+        if (isBall(x, r) && r >= 152) ++shaded, shadedOrange += k == orangeIdx;  // s below 0.85
+        if (isRed(x, r)) ++redPx, redKept += k == redIdx;
+      }
+    std::printf("light spread %.3f: shaded ball side orange %.1f %%, red part red %.1f %%\n", res.lightSpread,
+                100.0 * shadedOrange / shaded, 100.0 * redKept / redPx);
+    if (spread < 0) {
+      EXPECT_NEAR(res.lightSpread, 0.4 / 1.349 / 2, 0.05);  // light uniform in 0.8..1.2: IQR 0.2
+      EXPECT_GE(static_cast<double>(shadedOrange) / shaded, 0.9);
+      EXPECT_GE(static_cast<double>(redKept) / redPx, 0.95);
+    }
+  }
 }
 
 TEST(Calibration, FramesWithoutGreenAreAnError) {
