@@ -43,9 +43,12 @@
 //      its size (below); with `darkPatches` also by the modern ball's pattern: the share
 //      of dark pixels (luma below `darkLevel` times the region's bright level, its 90th percentile)
 //      and of bright ones (above `brightLevel` times it), and the bright level above the field's mean
-//      luma; without it (the white ball) the region before the opening must be compact too (a painted
-//      mark with lines attached is round only after it). A region touching the image border may be a
-//      cut ball: its aspect is not checked.
+//      luma; a region with too few dark pixels still shows the pattern with `minBlurredPatches`
+//      compact dark blobs on it (step 6's dark components before their band test, each at most half
+//      the region's radius: motion blur greys the patches and smears their white rim, their cores
+//      stay darker than the field); without it (the white ball) the region before the opening must
+//      be compact too (a painted mark with lines attached is round only after it). A region touching
+//      the image border may be a cut ball: its aspect is not checked.
 //   6. with `darkPatches`, also candidates from the modern ball's black patches (src/naovi/detect/
 //      any_ball_patches.h): dark blobs (below 0.75 of the local field luma) ringed by white (above 1.35
 //      of it), grouped (a patch's equivalent radius is about 0.3 of the ball's), and a circle fitted to
@@ -98,6 +101,9 @@ struct AnyBallConfig {
   double darkLevel = 0.5;            // dark: luma below this times the region's bright level
   double brightLevel = 0.75;         // bright: luma above this times it
   double minDarkShare = 0.04, maxDarkShare = 0.6, minBrightShare = 0.2;
+  // With darkPatches: a region with fewer dark pixels still shows the pattern with at least this many
+  // compact dark blobs on it (darker than the field; motion blur greys the patches; 0 = off).
+  int minBlurredPatches = 2;
   // With darkPatches: a region without a black patch of its own is rejected when more than this share
   // of the band directly above it (its middle half wide, one to two radii above its centre) is not
   // field colour: a robot's foot under its leg (1 = off).

@@ -693,6 +693,26 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       fieldShare(cx, cy, 1.7 * re + 2, ring, ringGreen);
       c.fieldAround = ring ? static_cast<double>(ringGreen) / ring : 0;
     }
+    // Its own black patches: a patch whose centre lies on the region (not one of a ball beside it);
+    // and its dark blobs before their band test (a patch's core under motion blur), at most half
+    // the region's radius (a pentagon's is 0.3 of the ball's; blur widens it).
+    auto onRegion = [&](double px2, double py2) {
+      const int lx = static_cast<int>(px2 + 0.5) - box.x, ly = static_cast<int>(py2 + 0.5) - box.y;
+      if (lx < 0 || ly < 0 || lx >= box.width || ly >= box.height) return false;
+      return w.labels.at<int>(std::min(w.roi.rows - 1, ly / q), std::min(w.roi.cols - 1, lx / q)) == lab;
+    };
+    bool own = false;
+    for (const cv::Point2d& pt : w.patch.patches) own = own || onRegion(pt.x, pt.y);
+    int blobs = 0;
+    const double maxBlob = 0.5 * std::sqrt(c.area / kPi);
+    for (const cv::Point3d& b : w.patch.blobs)
+      blobs += b.z <= maxBlob && b.x + 0.5 >= c.x0 && b.x - 0.5 <= c.x1 && b.y + 0.5 >= c.y0 && b.y - 0.5 <= c.y1 &&
+               onRegion(b.x, b.y);
+    // The pattern: a dark share within its bounds, or (blurred) at least two dark blobs; with the
+    // ball's white in either case.
+    const bool white = c.bright >= cfg_.minBrightShare && bright90 > fieldY && c.dark <= cfg_.maxDarkShare;
+    const bool pattern =
+        white && (c.dark >= cfg_.minDarkShare || (cfg_.minBlurredPatches > 0 && blobs >= cfg_.minBlurredPatches));
     if (window)
       c.rejected = "part of a larger region";
     else if (c.fieldAround < cfg_.minFieldAround)
@@ -711,19 +731,11 @@ bool AnyBallDetector::detect(const ImageView& img, const FrameContext* ctx, Perc
       c.rejected = "not dense";
     else if (const char* why = sizeCheck(c))
       c.rejected = why;
-    else if (cfg_.darkPatches && (c.dark < cfg_.minDarkShare || c.dark > cfg_.maxDarkShare ||
-                                  c.bright < cfg_.minBrightShare || bright90 <= fieldY))
+    else if (cfg_.darkPatches && !pattern)
       c.rejected = "no black-and-white pattern";
     if (!c.rejected)  // a cut ball's aspect is that of its visible part
       c.score = std::min(1.0, c.circularity) * std::min(1.0, c.density / 0.785) * c.fieldAround /
                 (c.cut ? 1.0 : std::max(1.0, c.aspect));
-    // Its own black patches: a patch whose centre lies on the region (not one of a ball beside it).
-    bool own = false;
-    for (const cv::Point2d& pt : w.patch.patches) {
-      const int lx = static_cast<int>(pt.x + 0.5) - box.x, ly = static_cast<int>(pt.y + 0.5) - box.y;
-      if (lx < 0 || ly < 0 || lx >= box.width || ly >= box.height) continue;
-      own = own || w.labels.at<int>(std::min(w.roi.rows - 1, ly / q), std::min(w.roi.cols - 1, lx / q)) == lab;
-    }
     classified.push_back(c);
     ownPatch.push_back(own);
   }

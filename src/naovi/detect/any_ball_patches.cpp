@@ -120,14 +120,16 @@ void findPatchBalls(const cv::Mat& y, const cv::Mat& green, const std::vector<in
   }
   const double maxP = cfg.patchOfBall * cfg.maxBallRadius;
   std::vector<Patch> patches;
+  s.blobs.clear();
   for (int k = 1; k < n; ++k) {
     const int area = s.stats.at<int>(k, cv::CC_STAT_AREA);
     const int bx = s.stats.at<int>(k, cv::CC_STAT_LEFT), by = s.stats.at<int>(k, cv::CC_STAT_TOP);
     const int bw = s.stats.at<int>(k, cv::CC_STAT_WIDTH), bh = s.stats.at<int>(k, cv::CC_STAT_HEIGHT);
     if (area < 3 || area > kPi * maxP * maxP) continue;
     if (std::max(bw, bh) > 3 * std::min(bw, bh) || area < 0.4 * bw * bh) continue;  // a patch is compact
-    // The band around the patch: mostly the ball's white, hardly any field.
     const double p = std::sqrt(area / kPi);
+    s.blobs.emplace_back(s.centroids.at<double>(k, 0), s.centroids.at<double>(k, 1), p);
+    // The band around the patch: mostly the ball's white, hardly any field.
     // (beyond a gap of a third of the patch's radius: the blurred edge between black and white)
     const int gap = std::max(1, static_cast<int>(std::lround(0.3 * p)));
     const int g = gap + std::max(2, static_cast<int>(std::lround(0.6 * p)));

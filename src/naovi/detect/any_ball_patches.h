@@ -55,6 +55,10 @@ struct PatchConfig {
 
 struct PatchScratch {
   std::vector<cv::Point2d> patches;  // out: the centroids of the patches that passed step 1 (working grid)
+  // out: every compact dark blob of step 1 before its band test (centroid, equivalent radius): under
+  // motion blur or defocus a patch's core stays darker than the field while the white around it is
+  // smeared below the band's brightness.
+  std::vector<cv::Point3d> blobs;
   cv::Mat dark, labels, stats, centroids;
   std::vector<double> cellY;
   std::vector<int> cellN, darkT;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <vector>
 
 #include "fixture.h"
 #include "naovi/camera/replay.h"
@@ -82,28 +83,26 @@ TEST(AnyBall, ModernBlackAndWhiteBall) {
   const auto s = modernScores();
   EXPECT_EQ(s[0][2].tp + s[0][2].fn, 42);
   EXPECT_EQ(s[1][2].tp + s[1][2].fn, 40);
-  // The target is recall 0.7 and precision 0.8; this version reaches the precision but NOT the
-  // recall (measured on all 36: recall 0.595, precision 0.926, 25 of 42 found, 2 false; development
-  // half 0.714 / 1.000, held-out half 0.476 / 0.833; docs/detection.md). The version before (no
-  // rejection of a patchless region under a structure that is not field, a robot's foot under its
-  // shin) measured 0.619 / 0.867 (26 found, 4 false): the new rule removed a false positive on each
-  // half and lost one held-out ball. The ones before 0.571 / 0.889, 0.548 / 0.852, 0.524 / 0.815 and
-  // 0.31 / 0.72. The bounds below guard the measured level against regressions (recall: the measured
-  // 25 of 42 minus one ball). One label file
-  // (eliza_kickoff_not_facing_natural_light_242_upper) has three robots as class 0 and its ball as
-  // class 1: those three "balls" cannot be found. With that file fixed (tests/naovi/labels/
-  // README-label-fixes.md) there are 40 balls: recall 0.625 (25 of 40), precision 0.926; that image's
-  // real ball, large and blurred on the centre line, is not found. Scored with one percept per frame (the best ball);
-  // scoring every accepted ball (balls()) measured recall 0.595, precision 0.714 (25 found, 10 false).
-  EXPECT_GE(s[0][2].recall(), 0.57);
+  // The target is recall 0.7 and precision 0.8, scored on the fixed labels (tests/naovi/
+  // labels/README-label-fixes.md: eliza_kickoff_not_facing_natural_light_242_upper has its ball and
+  // robot classes swapped; 40 balls). This version reaches the precision but NOT the recall: fixed
+  // labels recall 0.650 (26 of 40), precision 0.929 (2 false); development half 16 of 19, 0 false;
+  // held-out half 10 of 21, 2 false (docs/detection.md). With the published labels recall 0.595 (25
+  // of 42), precision 0.893: that image's real ball, now found, counts as a false positive there.
+  // The version before (no dark blobs for a blurred ball's pattern) measured 25 of 40 on the fixed
+  // labels (0.625, precision 0.926); the ones before on the published labels 0.619 / 0.867, 0.571 /
+  // 0.889, 0.548 / 0.852, 0.524 / 0.815 and 0.31 / 0.72. The bounds below guard the measured level
+  // against regressions (recall: the measured count minus one ball). Scored with one percept per
+  // frame (the best ball).
+  EXPECT_GE(s[0][2].recall(), 0.57);  // 25 of 42 minus one ball
   EXPECT_GE(s[0][2].precision(), 0.8);
-  EXPECT_GE(s[0][1].recall(), 0.35) << "held-out half";
-  EXPECT_GE(s[1][2].recall(), 0.6) << "fixed labels";  // 25 of 40 minus one ball
+  EXPECT_GE(s[1][1].recall(), 0.42) << "held-out half, fixed labels";  // 10 of 21 minus one ball
+  EXPECT_GE(s[1][2].recall(), 0.62) << "fixed labels";                 // 26 of 40 minus one ball
   EXPECT_GE(s[1][2].precision(), 0.8) << "fixed labels";
 }
 
-// The target, on the fixed labels: NOT MET (measured recall 0.625, precision 0.926 on all 36;
-// development half 0.789 / 1.000, held-out half 0.476 / 0.833; with the published labels recall 0.595),
+// The target, on the fixed labels: NOT MET (measured recall 0.650, precision 0.929 on all 36;
+// development half 0.842 / 1.000, held-out half 0.476 / 0.833; with the published labels recall 0.595),
 // so disabled; run with --gtest_also_run_disabled_tests.
 TEST(AnyBall, DISABLED_ModernRecallAtLeast70PercentPrecisionAtLeast80Percent) {
   const auto s = modernScores();
@@ -260,6 +259,70 @@ Image discFrame(bool patches, bool leg = false) {
     }
   }
   return img;
+}
+
+// A black-and-white ball (radius 30 px at (320, 300): black 40, white 220) on a bright carpet (luma
+// 130), smeared by a horizontal motion blur of `blur` pixels (a box filter over luma and chroma): the
+// patches turn grey and their white rim is smeared towards the carpet, as on a robot turning its head.
+Image blurredBallFrame(int blur) {
+  const int W = 640, H = 480;
+  std::vector<double> ys(static_cast<std::size_t>(W) * H), cs(ys.size());
+  std::uint32_t seed = 99;
+  for (int v = 0; v < H; ++v)
+    for (int x = 0; x < W; ++x) {
+      seed = seed * 1664525u + 1013904223u;
+      const double d = std::hypot(x - 320.0, v - 300.0);
+      double y = 130 + static_cast<int>((seed >> 24) % 9) - 4, c = 110;
+      if (d < 30) {
+        y = onBallPatch(x, v, 320, 300, 30, 0.3, 0.2) ? 40 : 220;
+        c = 128;
+      }
+      ys[static_cast<std::size_t>(v) * W + x] = y;
+      cs[static_cast<std::size_t>(v) * W + x] = c;
+    }
+  Image img(W, H);
+  for (int v = 0; v < H; ++v) {
+    std::uint8_t* row = img.row(v);
+    for (int x = 0; x < W; ++x) {
+      double sy = 0, sc = 0;
+      int n = 0;
+      for (int k = x - blur / 2; k <= x + (blur - 1) / 2; ++k) {
+        const int kk = std::clamp(k, 0, W - 1);
+        sy += ys[static_cast<std::size_t>(v) * W + kk];
+        sc += cs[static_cast<std::size_t>(v) * W + kk];
+        ++n;
+      }
+      row[2 * x] = static_cast<std::uint8_t>(std::lround(sy / n));
+      row[2 * x + 1] = static_cast<std::uint8_t>(std::lround(sc / n));
+    }
+  }
+  return img;
+}
+
+// Blurred over about a ball's radius (29 px), the ball's dark share (below half its white) falls to
+// about 2 %, under the 4 % of minDarkShare, while the cores of its patches stay darker than the
+// carpet: found by its dark blobs (minBlurredPatches), missed without them. Sharper (up to 25 px)
+// it is found either way.
+TEST(AnyBall, AMotionBlurredBallIsFoundByItsDarkBlobs) {
+  const Image img = blurredBallFrame(29);
+  AnyBallConfig cfg;
+  cfg.darkPatches = true;
+  AnyBallDetector det(cfg);
+  Percepts p;
+  ASSERT_TRUE(det.detect(img.view(), nullptr, p)) << (det.status() ? det.status() : "");
+  EXPECT_NEAR(p.ball->u, 320, 0.2 * 30);
+  EXPECT_NEAR(p.ball->v, 300, 0.2 * 30);
+  EXPECT_NEAR(p.ball->radius, 30, 0.25 * 30);
+  cfg.minBlurredPatches = 0;
+  AnyBallDetector off(cfg);
+  Percepts q;
+  off.detect(img.view(), nullptr, q);
+  EXPECT_FALSE(q.ball && std::hypot(q.ball->u - 320, q.ball->v - 300) < 0.2 * 30)
+      << "without the dark blobs the blurred ball was expected to fail its pattern";
+  const Image sharper = blurredBallFrame(25);
+  Percepts r;
+  ASSERT_TRUE(off.detect(sharper.view(), nullptr, r));
+  EXPECT_NEAR(r.ball->u, 320, 0.2 * 30);
 }
 
 // The shaded disc without a black patch is a region that passes, but scores at most half; the
