@@ -18,7 +18,9 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "naovi/image.h"
@@ -196,8 +198,8 @@ class ScanlineSegmenter {
   Run* walkPlain(const ImageView& img, const Classifier& cls, const Scanline& s, Run* out);
   template <int OY, int OU, int OV, class Classifier>
   Run* walkColumn(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride, const Scanline& s, Run* out);
-  template <int OY, int OU, int OV, class Classifier>
-  Run* walkAdaptive(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride, const Scanline& s, Run* out);
+  template <bool Yuyv, class Classifier>
+  Run* walkLower(const Classifier& cls, const ImageView& img, Run* out);
   // Adaptive grid (cfg_.adaptive): level-0 columns at finest spacing, their coarseness in Scanline::spacing.
   bool gridOn_ = false;
   int nLower_ = 0;               // level-0 scanlines (the first nLower_ of lines_)
@@ -363,27 +365,43 @@ void ScanlineSegmenter::segmentReference(const ImageView& img, const FieldBounda
 }
 
 // The state of one scanline's walk that only the (rare) class changes touch: kept out of the sample
-// loop's registers.
+// loop's registers, and everything keyChanged needs, so that its call passes few arguments.
 struct ColumnRuns {
   Run* out;
+  const std::uint8_t* col;  // the column's first byte (row 0)
+  std::ptrdiff_t stride;
+  std::uint64_t tag;  // the run's column and level as they sit in a Run's bytes (runBits)
+  long refined;       // rows sampled by refinement
   int start;
   ClassIndex cur;
-  std::uint8_t level;
-  std::int16_t u;
-  long refined;  // rows sampled by refinement
+  bool refine;
+  // A Run's 8 bytes as one little-endian word: u, start, end (int16), cls, level (bytes).
+  static std::uint64_t runBits(int u, int start, int end, ClassIndex cls, std::uint8_t level) {
+    return static_cast<std::uint16_t>(u) | std::uint64_t{static_cast<std::uint16_t>(start)} << 16 |
+           std::uint64_t{static_cast<std::uint16_t>(end)} << 32 | std::uint64_t{cls} << 48 | std::uint64_t{level} << 56;
+  }
   void emit(int v, ClassIndex c) {
-    *out++ = Run{u, static_cast<std::int16_t>(start), static_cast<std::int16_t>(v), cur, level};
+    if constexpr (kOneWordRuns) {
+      const std::uint64_t w = tag | runBits(0, start, v, cur, 0);
+      std::memcpy(out++, &w, sizeof w);
+    } else {
+      *out++ = Run{static_cast<std::int16_t>(tag & 0xffff), static_cast<std::int16_t>(start),
+                   static_cast<std::int16_t>(v), cur, static_cast<std::uint8_t>(tag >> 56)};
+    }
     cur = c;
     start = v;
   }
+  static constexpr bool kOneWordRuns = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && sizeof(Run) == 8 &&
+                                       offsetof(Run, start) == 2 && offsetof(Run, end) == 4 &&
+                                       offsetof(Run, cls) == 6 && offsetof(Run, level) == 7;
 };
 
 // The rows [v0, vEnd) one by one from key `key` (the key of row v0 - 1); returns the last row's key.
 template <int OY, int OU, int OV, class Classifier, class Key>
-__attribute__((always_inline)) inline Key scanRows(ColumnRuns& st, const Classifier& cls, const std::uint8_t* col,
-                                                   std::ptrdiff_t stride, int v0, int vEnd, Key key) {
+__attribute__((always_inline)) inline Key scanRows(ColumnRuns& st, const Classifier& cls, int v0, int vEnd, Key key) {
   using SK = ScanKey<Classifier>;
-  const std::uint8_t* q = col + static_cast<std::ptrdiff_t>(v0) * stride;
+  const std::ptrdiff_t stride = st.stride;
+  const std::uint8_t* q = st.col + static_cast<std::ptrdiff_t>(v0) * stride;
   for (int v = v0; v < vEnd; ++v, q += stride) {
     const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
     if (k == key) continue;
@@ -397,14 +415,13 @@ __attribute__((always_inline)) inline Key scanRows(ColumnRuns& st, const Classif
 // A new key k at grid row v (the previous grid row is prev, whose key was `key`): a run starts where
 // the class changes; with refinement the rows between prev and v are scanned first for the exact edge.
 template <int OY, int OU, int OV, class Classifier, class Key>
-__attribute__((noinline)) Key keyChanged(ColumnRuns& st, const Classifier& cls, const std::uint8_t* col,
-                                         std::ptrdiff_t stride, int prev, int v, Key key, Key k, bool refine) {
+__attribute__((noinline)) Key keyChanged(ColumnRuns& st, const Classifier& cls, int prev, int v, Key key, Key k) {
   using SK = ScanKey<Classifier>;
   const ClassIndex c = SK::classOf(cls, k);
   if (c == st.cur) return k;
-  if (refine && v - prev > 1) {
+  if (st.refine && v - prev > 1) {
     st.refined += v - prev - 1;
-    scanRows<OY, OU, OV>(st, cls, col, stride, prev + 1, v, key);
+    scanRows<OY, OU, OV>(st, cls, prev + 1, v, key);
     if (c == st.cur) return k;
   }
   st.emit(v, c);
@@ -412,8 +429,9 @@ __attribute__((noinline)) Key keyChanged(ColumnRuns& st, const Classifier& cls, 
 }
 
 template <int OY, int OU, int OV, class Classifier>
-Run* ScanlineSegmenter::walkColumn(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride,
+Run* ScanlineSegmenter::walkColumn(const Classifier& classifier, const std::uint8_t* col, std::ptrdiff_t stride,
                                    const Scanline& s, Run* out) {
+  const Classifier cls = classifier;  // a local copy: the run stores cannot change its table pointer
   using SK = ScanKey<Classifier>;
   using Key = decltype(SK::key(cls, 0, 0, 0));
   const int step = cfg_.step;
@@ -423,26 +441,24 @@ Run* ScanlineSegmenter::walkColumn(const Classifier& cls, const std::uint8_t* co
   const int coarse0 = f > s.vTop ? f : s.vTop + step;
   const std::uint8_t* p = col + static_cast<std::ptrdiff_t>(s.vTop) * stride;
   Key key = SK::key(cls, p[OY], p[OU], p[OV]);
-  ColumnRuns st{out, s.vTop, SK::classOf(cls, key), s.level, static_cast<std::int16_t>(s.u), 0};
-  key = scanRows<OY, OU, OV>(st, cls, col, stride, s.vTop + 1, fineEnd, key);
+  ColumnRuns st{out,        col, stride, ColumnRuns::runBits(s.u, 0, 0, 0, s.level), 0, s.vTop, SK::classOf(cls, key),
+                cfg_.refine};
+  key = scanRows<OY, OU, OV>(st, cls, s.vTop + 1, fineEnd, key);
   if (coarse0 < s.vBottom) {
     // The sample loop: three byte loads, three table loads, a compare; everything else is in
     // keyChanged.
     const std::ptrdiff_t inc = stride * step;
     const std::uint8_t* q = col + static_cast<std::ptrdiff_t>(coarse0) * stride;
-    const bool refine = cfg_.refine;
     int v = coarse0;
     if (v < s.vBottom) {
       const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
-      if (k != key)
-        key = keyChanged<OY, OU, OV>(st, cls, col, stride, f > s.vTop ? fineEnd - 1 : s.vTop, v, key, k, refine);
+      if (k != key) key = keyChanged<OY, OU, OV>(st, cls, f > s.vTop ? fineEnd - 1 : s.vTop, v, key, k);
       v += step;
       q += inc;
     }
     for (const int vEnd = s.vBottom; v < vEnd; v += step, q += inc) {
       const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
-      if (__builtin_expect(k != key, 0))
-        key = keyChanged<OY, OU, OV>(st, cls, col, stride, v - step, v, key, k, refine);
+      if (__builtin_expect(k != key, 0)) key = keyChanged<OY, OU, OV>(st, cls, v - step, v, key, k);
     }
   }
   st.emit(s.vBottom, st.cur);
@@ -451,49 +467,75 @@ Run* ScanlineSegmenter::walkColumn(const Classifier& cls, const std::uint8_t* co
 }
 
 // The adaptive grid's column walk: the schedule's grid rows below vTop through the row table (each
-// sample one table load more than walkColumn's, no per-segment set-up), the same keyChanged.
+// sample one table load more than walkColumn's, no per-segment set-up), the same keyChanged. The
+// grid rows [j0, j1) are those in (vTop, vBottom); the previous grid row of the first one is vTop
+// (j0 >= 1 and rows[j0 - 1] <= vTop: row 0 is a grid row).
 template <int OY, int OU, int OV, class Classifier>
-Run* ScanlineSegmenter::walkAdaptive(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride,
-                                     const Scanline& s, Run* out) {
+__attribute__((always_inline)) inline void walkAdaptiveColumn(const Classifier& cls, ColumnRuns& st, const Scanline& s,
+                                                              const int* index, const std::ptrdiff_t* off,
+                                                              const std::int16_t* rows, long& samples) {
   using SK = ScanKey<Classifier>;
   using Key = decltype(SK::key(cls, 0, 0, 0));
-  const std::uint8_t* p = col + static_cast<std::ptrdiff_t>(s.vTop) * stride;
+  const int top = s.vTop;
+  const std::uint8_t* const col = st.col;
+  const std::uint8_t* p = col + static_cast<std::ptrdiff_t>(top) * st.stride;
   Key key = SK::key(cls, p[OY], p[OU], p[OV]);
-  ColumnRuns st{out, s.vTop, SK::classOf(cls, key), s.level, static_cast<std::int16_t>(s.u), 0};
-  const bool refine = cfg_.refine;
-  const int sched = s.lineColumn ? 0 : 1;
-  const int* const index = gridIndex_[sched].data();
-  const int j0 = index[s.vTop + 1], j1 = index[s.vBottom];  // grid rows [j0, j1): those in (vTop, vBottom)
-  if (j0 < j1) {
-    const std::ptrdiff_t* const off = rowOff_[sched].data();
-    const std::int16_t* const rows = gridRows_[sched].data();
-    {
-      const std::uint8_t* q = col + off[j0];
-      const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
-      if (k != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, s.vTop, rows[j0], key, k, refine);
-    }
-    // Two samples an iteration (one loop test and one branch for both).
-    const std::ptrdiff_t *o = off + j0 + 1, *const e = off + j1;
-    for (; o + 1 < e; o += 2) {
-      const std::uint8_t* q0 = col + o[0];
-      const std::uint8_t* q1 = col + o[1];
-      const Key k0 = SK::key(cls, q0[OY], q0[OU], q0[OV]);
-      const Key k1 = SK::key(cls, q1[OY], q1[OU], q1[OV]);
-      if (__builtin_expect((k0 != key) | (k1 != key), 0)) {
-        const std::ptrdiff_t j = o - off;
-        if (k0 != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, rows[j - 1], rows[j], key, k0, refine);
-        if (k1 != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, rows[j], rows[j + 1], key, k1, refine);
-      }
-    }
-    if (o < e) {
-      const std::uint8_t* q = col + *o;
-      const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
+  st.start = top;
+  st.cur = SK::classOf(cls, key);
+  st.refined = 0;
+  const int j0 = index[top + 1], j1 = index[s.vBottom];
+  const auto edge = [&](std::ptrdiff_t j, Key k) {
+    key = keyChanged<OY, OU, OV>(st, cls, std::max<int>(rows[j - 1], top), rows[j], key, k);
+  };
+  // Two samples an iteration (one loop test and one branch for both).
+  const std::ptrdiff_t *o = off + j0, *const last = off + (j1 - 1);
+  for (; o < last; o += 2) {
+    const std::uint8_t* q0 = col + o[0];
+    const std::uint8_t* q1 = col + o[1];
+    const Key k0 = SK::key(cls, q0[OY], q0[OU], q0[OV]);
+    const Key k1 = SK::key(cls, q1[OY], q1[OU], q1[OV]);
+    if (__builtin_expect((k0 != key) | (k1 != key), 0)) {
       const std::ptrdiff_t j = o - off;
-      if (k != key) key = keyChanged<OY, OU, OV>(st, cls, col, stride, rows[j - 1], rows[j], key, k, refine);
+      if (k0 != key) edge(j, k0);
+      if (k1 != key) edge(j + 1, k1);
     }
   }
+  if (o == last) {
+    const std::uint8_t* q = col + *o;
+    const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
+    if (k != key) edge(o - off, k);
+  }
   st.emit(s.vBottom, st.cur);
-  samples_ += 1 + (j1 - j0) + st.refined;
+  samples += 1 + (j1 - j0) + st.refined;
+}
+
+// All lower scanlines of the adaptive grid in one call: the tables, the classifier and the loop state
+// stay in registers from one column to the next (a call per column cost about 100 instructions of
+// set-up and spills).
+template <bool Yuyv, class Classifier>
+__attribute__((noinline)) Run* ScanlineSegmenter::walkLower(const Classifier& classifier, const ImageView& img,
+                                                            Run* out) {
+  const Classifier cls = classifier;  // a local copy: the walk's stores cannot change its table pointer
+  const int* const index[2] = {gridIndex_[0].data(), gridIndex_[1].data()};
+  const std::ptrdiff_t* const off[2] = {rowOff_[0].data(), rowOff_[1].data()};
+  const std::int16_t* const rows[2] = {gridRows_[0].data(), gridRows_[1].data()};
+  Run* const base = runs_.data();
+  long samples = 0;
+  ColumnRuns st{out, img.data, img.stride, 0, 0, 0, 0, cfg_.refine};  // the per-column fields set per column
+  for (Scanline *s = lines_.data(), *const e = s + nLower_; s < e; ++s) {
+    s->firstRun = static_cast<int>(st.out - base);
+    s->runCount = 0;
+    if (s->vTop >= s->vBottom) continue;
+    const int k = s->lineColumn ? 0 : 1;
+    st.col = img.data + 4 * (s->u >> 1);
+    st.tag = ColumnRuns::runBits(s->u, 0, 0, 0, s->level);
+    if ((s->u & 1) != 0)
+      walkAdaptiveColumn<Yuyv ? 2 : 3, Yuyv ? 1 : 0, Yuyv ? 3 : 2>(cls, st, *s, index[k], off[k], rows[k], samples);
+    else
+      walkAdaptiveColumn<Yuyv ? 0 : 1, Yuyv ? 1 : 0, Yuyv ? 3 : 2>(cls, st, *s, index[k], off[k], rows[k], samples);
+    s->runCount = static_cast<int>(st.out - base) - s->firstRun;
+  }
+  samples_ += samples;
   return st.out;
 }
 
@@ -510,12 +552,19 @@ void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, c
   setBounds(fb);
   if (gridOn_ && img.stride != offStride_) setRowOffsets(img.stride);
   const bool yuyv = img.format == PixelFormat::YUYV;
-  for (Scanline& s : lines_) {
+  std::size_t from = 0;
+  if constexpr (Classifier::kFromYuv)
+    if (gridOn_) {  // the adaptive lower scanlines (they count their own samples)
+      Run* const base = runs_.data();
+      nRuns_ = static_cast<int>((yuyv ? walkLower<true>(cls, img, base) : walkLower<false>(cls, img, base)) - base);
+      from = static_cast<std::size_t>(nLower_);
+    }
+  for (std::size_t i = from; i < lines_.size(); ++i) {
+    Scanline& s = lines_[i];
     s.firstRun = nRuns_;
     s.runCount = 0;
     if (s.vTop >= s.vBottom) continue;
-    const bool adaptiveLine = gridOn_ && s.level == 0;
-    if (!adaptiveLine || !Classifier::kFromYuv) samples_ += gridSamples(s);  // walkAdaptive counts its own
+    samples_ += gridSamples(s);
     Run* const first = runs_.data() + nRuns_;
     Run* out = first;
     if constexpr (Classifier::kFromYuv) {
@@ -523,14 +572,7 @@ void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, c
       // that the loop addresses them as immediates.
       const std::uint8_t* col = img.data + 4 * (s.u / 2);
       const bool odd = (s.u & 1) != 0;
-      if (adaptiveLine) {
-        if (yuyv)
-          out = odd ? walkAdaptive<2, 1, 3>(cls, col, img.stride, s, out)
-                    : walkAdaptive<0, 1, 3>(cls, col, img.stride, s, out);
-        else
-          out = odd ? walkAdaptive<3, 0, 2>(cls, col, img.stride, s, out)
-                    : walkAdaptive<1, 0, 2>(cls, col, img.stride, s, out);
-      } else if (yuyv)
+      if (yuyv)
         out =
             odd ? walkColumn<2, 1, 3>(cls, col, img.stride, s, out) : walkColumn<0, 1, 3>(cls, col, img.stride, s, out);
       else

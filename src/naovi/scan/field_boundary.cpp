@@ -116,8 +116,12 @@ void fitFieldBoundary(FieldBoundary& fb, const FieldBoundaryConfig& cfg, const g
   long long bestS = 0, bestD = 1;
   std::uint32_t bestMask = 0;
   const double thr = cfg.inlierThreshold;
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
+  // Exact shortcuts (the same mask as trying every pair in full): a pair stops where it can no longer
+  // win (more outliers than n - bestCount, or a tie on count whose residual sum already reaches the
+  // best's); once a pair holds all n points, every later winner would too, and the mask (all points)
+  // is all the result depends on.
+  for (int a = 0; a < n && bestCount < n; ++a) {
+    for (int b = a + 1; b < n && bestCount < n; ++b) {
       std::int32_t d = pu[b] - pu[a], dv = pv[b] - pv[a];
       if (d == 0) continue;  // one column twice (given points): no line of finite slope
       if (d < 0) {           // given points out of order: the same line
@@ -133,13 +137,36 @@ void fitFieldBoundary(FieldBoundary& fb, const FieldBoundaryConfig& cfg, const g
         const std::int32_t c = pv[a] * d - dv * pu[a], t = td < 2e9 ? static_cast<std::int32_t>(td) : 2000000000;
         std::int32_t s = 0;
         std::uint32_t bit = 1;
-        for (int k = 0; k < n; ++k, bit += bit) {
+        int misses = n - bestCount;  // outliers this pair can afford and still beat bestCount (-1: all)
+        int k = 0;
+        while (k < n) {
           const std::int32_t r = std::abs(c + dv * pu[k] - d * pv[k]);
-          if (r > t) continue;
+          ++k;
+          if (r > t) {
+            bit += bit;
+            if (--misses == 0) break;
+            continue;
+          }
           mask |= bit;
+          bit += bit;
           ++count;
           s += r;
         }
+        // No outlier left to afford: the pair can at most tie bestCount, and then wins only with a
+        // smaller residual (s bestD < bestS d); both only get worse point by point.
+        bool lost = false;
+        const long long bound = bestS * d;
+        for (; k < n; ++k, bit += bit) {
+          const std::int32_t r = std::abs(c + dv * pu[k] - d * pv[k]);
+          s += r;
+          if (r > t || s * bestD >= bound) {
+            lost = true;
+            break;
+          }
+          mask |= bit;
+          ++count;
+        }
+        if (lost) continue;
         sum = s;
       } else {
         const long long c = static_cast<long long>(pv[a]) * d - static_cast<long long>(dv) * pu[a];

@@ -251,3 +251,90 @@ TEST(FieldBoundary, SampledWalkFindsThePlainWalksPoints) {
 
 }  // namespace
 }  // namespace naovi::scan
+
+namespace naovi::scan {
+namespace {
+
+// The RANSAC consensus set of every pair tried in full (the integer exhaustive search as it was before
+// fitFieldBoundary stopped hopeless pairs early): most inliers, ties to the smallest residual sum
+// |N| / D, the first pair on equal sums.
+std::uint32_t exhaustiveConsensus(const FieldBoundary& fb, double thr) {
+  int pu[FieldBoundary::kMaxScanlines], pv[FieldBoundary::kMaxScanlines], n = 0;
+  for (int i = 0; i < fb.scanlines; ++i)
+    if (fb.v[i] >= 0) {
+      pu[n] = 2 * fb.u[i] + 1;
+      pv[n] = fb.v[i];
+      ++n;
+    }
+  int bestCount = -1;
+  long long bestS = 0, bestD = 1;
+  std::uint32_t bestMask = 0;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      long long d = pu[b] - pu[a], dv = pv[b] - pv[a];
+      if (d == 0) continue;
+      if (d < 0) d = -d, dv = -dv;
+      const long long c = pv[a] * d - dv * pu[a], t = static_cast<long long>(thr * static_cast<double>(d));
+      int count = 0;
+      long long sum = 0;
+      std::uint32_t mask = 0;
+      for (int k = 0; k < n; ++k) {
+        const long long r = std::llabs(c + dv * pu[k] - d * pv[k]);
+        if (r > t) continue;
+        mask |= 1u << k;
+        ++count;
+        sum += r;
+      }
+      if (count > bestCount || (count == bestCount && sum * bestD < bestS * d)) {
+        bestCount = count;
+        bestS = sum;
+        bestD = d;
+        bestMask = mask;
+      }
+    }
+  std::uint32_t set = 0;
+  for (int i = 0, k = 0; i < fb.scanlines; ++i)
+    if (fb.v[i] >= 0) set |= ((bestMask >> k++) & 1u) << i;
+  return set;
+}
+
+// The early stops of fitFieldBoundary's RANSAC must not change its consensus set: random points on
+// noisy lines with outliers, missing points and repeated rows (many ties on count and on residual).
+TEST(FieldBoundary, RansacShortcutsKeepTheExhaustiveConsensus) {
+  std::uint32_t seed = 2024u;
+  const auto rnd = [&](int m) {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<int>((seed >> 8) % static_cast<std::uint32_t>(m));
+  };
+  int partial = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    FieldBoundary fb;
+    fb.width = 320;
+    fb.height = 240;
+    fb.scanlines = 2 + rnd(15);
+    const int a = rnd(200), slope = rnd(9) - 4, noise = 1 + rnd(4), outliers = rnd(4);
+    for (int i = 0; i < fb.scanlines; ++i) {
+      fb.u[i] = static_cast<int>((i + 0.5) * fb.width / fb.scanlines);
+      fb.v[i] = std::max(0, a + slope * fb.u[i] / 16 + rnd(noise));
+      if (rnd(fb.scanlines) < outliers) fb.v[i] = rnd(240);
+      if (rnd(10) == 0) fb.v[i] = -1;
+    }
+    FieldBoundaryConfig cfg;
+    cfg.inlierThreshold = 0.5 + 0.5 * rnd(5);
+    cfg.regions = 1;
+    fitFieldBoundary(fb, cfg, nullptr);
+    if (fb.status != FieldBoundary::Status::Found) continue;
+    std::uint32_t got = 0;
+    int inliers = 0;
+    for (int i = 0; i < fb.scanlines; ++i) {
+      got |= static_cast<std::uint32_t>(fb.inlier[i]) << i;
+      inliers += fb.inlier[i];
+    }
+    ASSERT_EQ(got, exhaustiveConsensus(fb, cfg.inlierThreshold)) << "trial " << trial;
+    partial += inliers < fb.found;
+  }
+  EXPECT_GT(partial, 1000);  // most sets have outliers: the shortcuts are exercised
+}
+
+}  // namespace
+}  // namespace naovi::scan
