@@ -5,15 +5,18 @@
 //
 // One frame (u right, v down, in the view's luma grid):
 //  1. Field colour, calibrated on the frame: the peak of a 64 x 64 histogram of (U, V) over the lower
-//     two thirds of the image among the greenish bins (V below 128, U below 160), holding at least
-//     `minFieldShare` of the samples; refined over the pixels within `fieldChromaRadius` of the peak
-//     to their mean chroma, its RMS spread, their median luma and its robust spread (1.4826 MAD); a
-//     mean V less than `minFieldRedDeficit` below grey's 128 is "no field colour" (green is less red
-//     than grey, whatever the light's cast). Field: chroma within max(fieldChromaRadius, fieldSigmas
-//     spreads) of the mean, or of the field's hue (direction from grey within `fieldHueTolerance`) with
-//     at least `minFieldSaturation` of its saturation (shade, sheen and vignetting change the carpet's
-//     brightness and saturation much more than its hue); luma from 16 (black) up to the median plus
-//     twice max(`minLumaBand`, `lumaSigmas` luma spreads) (sheen).
+//     two thirds of the image among the greenish bins (V below 144, U below 160: a warm light or white
+//     balance moves a green carpet's V up to grey's 128 and beyond), holding at least `minFieldShare`
+//     of the samples; refined over the pixels within `fieldChromaRadius` of the peak to their mean
+//     chroma, its RMS spread, their median luma and its robust spread (1.4826 MAD); a mean chroma
+//     less than `minFieldGreySpreads` chroma spreads from grey (128, 128) is "no field colour" (such a
+//     carpet cannot be told from white). Field: chroma within max(fieldChromaRadius, fieldSigmas
+//     spreads) of the mean but at least `minFieldGreySpreads` spreads short of grey (a dim carpet is
+//     little saturated, and the disk would take in white walls and posts), or of the field's hue
+//     (direction from grey within `fieldHueTolerance`) with at least `minFieldSaturation` of its
+//     saturation (shade, sheen and vignetting change the carpet's brightness and saturation much
+//     more than its hue); luma from 16 (black) up to the median plus twice max(`minLumaBand`,
+//     `lumaSigmas` luma spreads) (sheen).
 //  2. Field boundary per column: scanning up from the bottom, the highest run of `minGreenRun` field
 //     rows reached across gaps of other colours as tall as a 0.05 m field line can be at that row (at
 //     least `boundaryGap` of the height; lines, balls and robots' feet are crossed, walls and posts are
@@ -97,7 +100,7 @@ namespace naovi::detect {
 
 struct WhitePostConfig {
   double minFieldShare = 0.10;      // of the histogram's samples at the field-colour peak
-  double minFieldRedDeficit = 4;    // the field's mean V at least this far below grey's 128
+  double minFieldGreySpreads = 1;   // the field's mean chroma this many of its chroma spreads from grey, at least
   double fieldChromaRadius = 12;    // U, V code values
   double fieldSigmas = 3;           // field colour: within this many spreads (chroma and luma)
   double minLumaBand = 24;          // luma code values: the narrowest field luma band (half width)
@@ -186,7 +189,7 @@ class WhitePostDetector {
   int width_ = 0, height_ = 0;
   std::vector<std::uint8_t> cls_, chromaField_;
   std::vector<int> boundary_, hist_, noise_, side_, support_, colSum_, mag_, edgeU_, rowStart_, weakU_, weakStart_;
-  std::vector<int> lastChain_, lastRow_, pointChain_, order_, window_;
+  std::vector<int> lastChain_, lastRow_, pointChain_, order_, window_, fieldPre_;
   std::vector<double> lo_, hi_;
   std::vector<char> rising_;
   std::vector<Chain> all_, chains_;

@@ -37,6 +37,7 @@ void checkWhitePostConfig(const WhitePostConfig& c) {
     if (!(x >= 0 && x <= 1)) bad(std::string(name) + " must be in [0, 1], is " + std::to_string(x));
   };
   fraction(c.minFieldShare, "minFieldShare");
+  if (!(c.minFieldGreySpreads >= 0)) bad("minFieldGreySpreads must not be negative");
   fraction(c.boundaryGap, "boundaryGap");
   fraction(c.maxInteriorEdges, "maxInteriorEdges");
   fraction(c.maxWidthChange, "maxWidthChange");
@@ -86,8 +87,11 @@ bool WhitePostDetector::classify(const ImageView& img) {
     }
   }
   int best = -1, bestCount = 0;
+  // Greenish bins only bound the search (U below 160, V below 144): a warm light or white balance
+  // moves a green carpet's V up to grey's 128 and past it; whether the peak is a field at all is
+  // decided by its distance from grey below.
   for (int bu = 1; bu < 40; ++bu)
-    for (int bv = 1; bv < 32; ++bv) {
+    for (int bv = 1; bv < 36; ++bv) {
       int s = 0;
       for (int du = -1; du <= 1; ++du)
         for (int dv = -1; dv <= 1; ++dv) s += hist_[(bu + du) * 64 + bv + dv];
@@ -116,21 +120,28 @@ bool WhitePostDetector::classify(const ImageView& img) {
   }
   if (n < 1) return false;
   const double mu = su / n, mv = sv / n;
-  if (mv > 128 - cfg_.minFieldRedDeficit) return false;  // grey or reddish: not a field
   const double chromaSigma = std::sqrt(std::max(0.0, (suu + svv) / n - mu * mu - mv * mv));
+  // A carpet that lies within minFieldGreySpreads of its own chroma spreads of grey cannot be told
+  // from white lines, posts and walls: no field colour (a grey wall or floor fails here too).
+  const double fieldSat = std::hypot(mu - 128, mv - 128);
+  if (fieldSat <= cfg_.minFieldGreySpreads * chromaSigma) return false;
   const int medY = quantile(hist_, 0.5, n);
   std::vector<int>& dev = noise_;
   dev.assign(256, 0);
   for (int i = 0; i < 256; ++i) dev[std::abs(i - medY)] += hist_[i];
   const double lumaSigma = 1.4826 * quantile(dev, 0.5, n);
-  const double fieldR = std::max(cfg_.fieldChromaRadius, cfg_.fieldSigmas * chromaSigma);
   const double lumaBand = std::max(cfg_.minLumaBand, cfg_.lumaSigmas * lumaSigma);
   colours_ = {mu, mv, static_cast<double>(medY), chromaSigma, lumaSigma, 0};
   // The field's chroma as a table (U, V halved): one lookup per pixel. Field: near the mean chroma,
   // or of the field's hue (its direction from grey) and at least minFieldSaturation of its
   // saturation: shade, sheen and the camera's vignetting change the carpet's brightness and
   // saturation across the image much more than its hue.
-  const double fieldSat = std::hypot(mu - 128, mv - 128), fieldHue = std::atan2(mv - 128, mu - 128);
+  const double fieldHue = std::atan2(mv - 128, mu - 128);
+  // The disk of chroma near the field's stops minFieldGreySpreads chroma spreads short of grey: a
+  // dim or washed-out carpet is little saturated, and a disk of fieldSigmas spreads around it would
+  // take in white (the walls, the posts themselves) as field.
+  const double fieldR = std::min(std::max(cfg_.fieldChromaRadius, cfg_.fieldSigmas * chromaSigma),
+                                 fieldSat - cfg_.minFieldGreySpreads * chromaSigma);
   const double cosTol = std::cos(cfg_.fieldHueTolerance * 3.14159265358979 / 180);
   const double minSat = std::max(4.0, cfg_.minFieldSaturation * fieldSat);
   const double hueU = std::cos(fieldHue), hueV = std::sin(fieldHue);
@@ -278,6 +289,7 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
   const int w = width_, h = height_;
   if (!classify(img)) {
     status_ = "no field colour";
+    colours_ = {};
     cls_.assign(static_cast<std::size_t>(w) * h, 0);
     boundary_.assign(w, h);
     return posts_;
@@ -327,11 +339,23 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
     boundary_[u] = top;
   }
   findChains(img);
+  // Field pixels per row as prefix counts (fieldPre_[v (w + 1) + x]: columns 0 .. x - 1 of row v):
+  // the base walk below counts field pixels in many short spans of the same rows.
+  fieldPre_.resize(static_cast<std::size_t>(w + 1) * h);
+  for (int v = 0; v < h; ++v) {
+    const std::uint8_t* c = cls_.data() + static_cast<std::size_t>(v) * w;
+    int* pre = fieldPre_.data() + static_cast<std::size_t>(v) * (w + 1);
+    pre[0] = 0;
+    for (int x = 0; x < w; ++x) pre[x + 1] = pre[x] + (c[x] & kField);
+  }
+  auto fieldIn = [&](int v, int x0, int x1) {  // field pixels in columns x0 .. x1 of row v
+    const int* pre = fieldPre_.data() + static_cast<std::size_t>(v) * (w + 1);
+    return x1 < x0 ? 0 : pre[x1 + 1] - pre[x0];
+  };
   // 5. Bars: pairs of chains a post's width apart.
   const double scale = w / 640.0;
   const double minW = std::max(1.0, cfg_.minWidth * scale);
   const double maxW = std::max(minW, cfg_.maxWidth * scale);
-  auto at = [&](int u, int v) { return img.y(u, v); };
   // A base above the boundary beside it stands on the field only if the field reaches down from it
   // (the boundary beside it stopped at a line or a robot): at least 60 % field below its centre.
   auto fieldDown = [&](double uc, double wd, int v0, int v1) {
@@ -372,12 +396,8 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
     for (int r = vb + 1; r + 1 < h && r <= vb + maxWalk; ++r) {
       const int uc = roundi(0.5 * (A.at(r) + B.at(r)));
       const int q = std::max(1, static_cast<int>(0.25 * wB));
-      int f0 = 0, f1 = 0;
-      for (int x = std::max(0, uc - q); x <= std::min(w - 1, uc + q); ++x) {
-        f0 += field(x, r);
-        f1 += field(x, r + 1);
-      }
-      if (2 * f0 > 2 * q + 1 && 2 * f1 > 2 * q + 1) {
+      const int x0 = std::max(0, uc - q), x1 = std::min(w - 1, uc + q);
+      if (2 * fieldIn(r, x0, x1) > 2 * q + 1 && 2 * fieldIn(r + 1, x0, x1) > 2 * q + 1) {
         base = r - 1;
         break;
       }
@@ -432,37 +452,62 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
       double in = 0, inU = 0, inV = 0, nIn = 0, side[2] = {0, 0}, nSide[2] = {0, 0}, all[2] = {0, 0};
       double sideU[2] = {0, 0}, sideV[2] = {0, 0};
       // Rows just above the base and (for the field beside and in front of the foot) 3 below it.
+      // (Integer sums per row segment, read through row pointers: the same totals in any order.)
+      const bool yuyv = img.format == PixelFormat::YUYV;
+      const int oy = yuyv ? 0 : 1, ou = yuyv ? 1 : 0, ov = yuyv ? 3 : 2;
       for (int r = std::min(h - 1, vBase + 3); r > vBase - rows && r >= 0; --r) {
+        const std::uint8_t* px = img.row(r);
+        const std::uint8_t* cl = cls_.data() + static_cast<std::size_t>(r) * w;
         const double l = A.at(r), rr = B.at(r), m = std::max(1.0, 0.25 * (rr - l));
-        for (int x = static_cast<int>(std::ceil(l + m)); x <= static_cast<int>(std::floor(rr - m)) && r <= vBase; ++x)
-          if (x >= 0 && x < w) {
-            in += at(x, r);
-            inU += img.cb(x, r);
-            inV += img.cr(x, r);
-            nIn += 1;
+        if (r <= vBase) {
+          const int x0 = std::max(0, static_cast<int>(std::ceil(l + m)));
+          const int x1 = std::min(w - 1, static_cast<int>(std::floor(rr - m)));
+          int sy = 0, su = 0, sv = 0;
+          for (int x = x0; x <= x1; ++x) {
+            sy += px[2 * x + oy];
+            su += px[2 * (x & ~1) + ou];
+            sv += px[2 * (x & ~1) + ov];
           }
+          in += sy;
+          inU += su;
+          inV += sv;
+          nIn += std::max(0, x1 - x0 + 1);
+        }
+        // The strips beside it: columns ul - 2 .. ul - 1 - half on the left, ur + 2 .. ur + 1 + half
+        // on the right, those inside the image.
         const int half = std::max(2, static_cast<int>(0.5 * (rr - l)));
-        for (int k = 2; k < 2 + half; ++k) {
-          const int xs[2] = {roundi(l) - k, roundi(rr) + k};
-          for (int s = 0; s < 2; ++s) {
-            if (xs[s] < 0 || xs[s] >= w) continue;
-            all[s] += 1;
-            if (!field(xs[s], r)) continue;
-            side[s] += at(xs[s], r);
-            sideU[s] += img.cb(xs[s], r);
-            sideV[s] += img.cr(xs[s], r);
-            nSide[s] += 1;
+        const int ul = roundi(l), ur = roundi(rr);
+        const int lo[2] = {std::max(0, ul - 1 - half), std::max(0, ur + 2)};
+        const int hi[2] = {std::min(w - 1, ul - 2), std::min(w - 1, ur + 1 + half)};
+        for (int s = 0; s < 2; ++s) {
+          if (hi[s] < lo[s]) continue;
+          all[s] += hi[s] - lo[s] + 1;
+          int n = 0, sy = 0, su = 0, sv = 0;
+          for (int x = lo[s]; x <= hi[s]; ++x) {
+            if (!(cl[x] & kField)) continue;
+            ++n;
+            sy += px[2 * x + oy];
+            su += px[2 * (x & ~1) + ou];
+            sv += px[2 * (x & ~1) + ov];
           }
+          nSide[s] += n;
+          side[s] += sy;
+          sideU[s] += su;
+          sideV[s] += sv;
         }
       }
-      int interior = 0;
-      for (int r = vt; r <= vBase; ++r) {
-        const double l = A.at(r), rr = B.at(r), m = std::max(2.0, 0.25 * (rr - l));
-        bool any = false;
-        for (int x = static_cast<int>(std::ceil(l + m)); x <= static_cast<int>(std::floor(rr - m)) && !any; ++x)
-          any = x >= 0 && x < w && edge(x, r);
-        interior += any;
-      }
+      // The rows with an edge inside the bar (read only when the tests before it pass).
+      auto interiorRows = [&] {
+        int interior = 0;
+        for (int r = vt; r <= vBase; ++r) {
+          const double l = A.at(r), rr = B.at(r), m = std::max(2.0, 0.25 * (rr - l));
+          bool any = false;
+          for (int x = static_cast<int>(std::ceil(l + m)); x <= static_cast<int>(std::floor(rr - m)) && !any; ++x)
+            any = x >= 0 && x < w && edge(x, r);
+          interior += any;
+        }
+        return interior;
+      };
       const double inMean = nIn > 0 ? in / nIn : 0, inSat = nIn > 0 ? std::hypot(inU / nIn - 128, inV / nIn - 128) : 0;
       bool fieldSide = false, brighter = true;
       for (int s = 0; s < 2; ++s) {
@@ -483,7 +528,7 @@ const std::vector<WhitePost>& WhitePostDetector::detect(const ImageView& img) {
         c.rejected = "no field beside its base";
       } else if (!brighter) {
         c.rejected = "not brighter than the field beside its base";
-      } else if (interior > cfg_.maxInteriorEdges * (vBase - vt + 1)) {
+      } else if (interiorRows() > cfg_.maxInteriorEdges * (vBase - vt + 1)) {
         c.rejected = "textured inside (edges within the bar)";
       }
     }

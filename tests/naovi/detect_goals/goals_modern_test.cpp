@@ -44,14 +44,14 @@ void fill(Image& img, int u0, int v0, int u1, int v1, int y, int cb, int cr) {
 // (u 100..113, rows 160..219) standing on the field, as a robot's leg. The geometry is one a camera
 // can see: the 14-pixel post's base lies 45 rows below the field boundary, less than the 5.5 widths
 // (0.55 m camera height over the 0.10 m post) by which a post's base can lie below the horizon, and
-// the boundary lies below the horizon.
-Image drawnFrame(int wall = 90, bool leg = false) {
+// the boundary lies below the horizon. The carpet's mean chroma is (cb, cr).
+Image drawnFrame(int wall = 90, bool leg = false, int cb = 100, int cr = 110) {
   Image img(640, 480);
   fill(img, 0, 0, 640, 180, wall, 128, 128);
   for (int v = 180; v < 480; ++v)
     for (int u = 0; u < 640; u += 2) {
       const int t = ((u * 7 + v * 13) % 11) - 5;  // texture, deterministic
-      fill(img, u, v, u + 2, v + 1, 100 + t, 100 + t / 2, 110 - t / 2);
+      fill(img, u, v, u + 2, v + 1, 100 + t, cb + t / 2, cr - t / 2);
     }
   fill(img, 0, 220, 640, 226, 200, 126, 126);   // goal line
   fill(img, 300, 30, 314, 220, 190, 127, 127);  // post
@@ -181,6 +181,36 @@ TEST(WhitePosts, FindsABacklitPostGreyerThanTheCarpet) {
   EXPECT_TRUE(sawReason);
 }
 
+// A dim, washed-out carpet (chroma (124, 120), 8.9 from grey, spread about 2) in front of a grey
+// wall: a disk of fieldChromaRadius (12) around the carpet's chroma would take in grey, so the wall
+// would be field, the boundary would climb to the image top, and the post would be "narrower than
+// a post at its row". The disk stops a chroma spread short of grey: the wall is not field.
+TEST(WhitePosts, AWashedOutCarpetDoesNotTakeInTheGreyWall) {
+  const Image img = drawnFrame(90, false, 124, 120);
+  WhitePostDetector det;
+  const std::vector<WhitePost>& posts = det.detect(img.view());
+  ASSERT_EQ(det.status(), nullptr);
+  EXPECT_LT(std::hypot(det.colours().fieldU - 128, det.colours().fieldV - 128), WhitePostConfig{}.fieldChromaRadius);
+  EXPECT_NEAR(det.boundary()[200], 180, 2);
+  ASSERT_EQ(posts.size(), 1u);
+  EXPECT_NEAR(posts[0].uBase, 306.5, 1.5);
+  EXPECT_NEAR(posts[0].vBase, 225, 2);
+}
+
+// A warm light: the carpet (chroma (100, 126)) is as red as grey, less than 4 code values below its
+// 128 in V, but 28 code values (about 14 of its chroma spreads) from grey: a field, and the post on it
+// is found. A grey frame's only chroma is grey itself: no field colour.
+TEST(WhitePosts, AWarmCastCarpetIsAField) {
+  const Image img = drawnFrame(90, false, 100, 126);
+  WhitePostDetector det;
+  const std::vector<WhitePost>& posts = det.detect(img.view());
+  ASSERT_EQ(det.status(), nullptr);
+  EXPECT_GT(det.colours().fieldV, 124);
+  ASSERT_EQ(posts.size(), 1u);
+  EXPECT_NEAR(posts[0].uBase, 306.5, 1.5);
+  EXPECT_NEAR(posts[0].vBase, 225, 2);
+}
+
 // Two posts of one goal: as wide as each other at the same base row, 200 pixels (14 widths, less than
 // the 16 of a goal seen square on) apart: both are found and each agrees with the other as its goal's
 // second post. The same second post standing 40 rows higher (farther, but as wide) gives another
@@ -283,6 +313,9 @@ TEST(WhitePosts, BadConfigurationAndViewThrow) {
   WhitePostConfig greyer;
   greyer.minGreyerSpreads = -1;
   EXPECT_THROW(WhitePostDetector{greyer}, std::invalid_argument);
+  WhitePostConfig fromGrey;
+  fromGrey.minFieldGreySpreads = -1;
+  EXPECT_THROW(WhitePostDetector{fromGrey}, std::invalid_argument);
   GoalConfig g;
   g.white = true;
   g.whitePosts.minWidth = 0;
@@ -384,18 +417,18 @@ ModernScores runModern() {
 }
 
 // Enabled: the mode runs on every labelled image (the same work under qemu) and keeps at least the
-// regression floors below: round figures under what it reached when written (recall 20/39, 51 %,
-// precision 20/41, 49 %; now 21/39, 54 %, and 21/41, 51 %; docs/detection-goals.md). They are not the
-// issue's target.
+// regression floors below: round figures under what it reaches (recall 22/39, 56 %, precision 22/43,
+// 51 %; docs/detection-goals.md). They are not the issue's target.
 TEST(GoalsModern, WhitePostsOnRoboEireann) {
   const ModernScores s = runModern();
   EXPECT_EQ(s.total.labels, 39);
-  EXPECT_GE(s.total.matched * 10, s.total.labels * 4) << "recall below 40 %";
-  EXPECT_GE(s.total.foundMatched * 5, s.total.found * 2) << "precision below 40 %";
+  EXPECT_GE(s.total.matched * 2, s.total.labels) << "recall below 50 %";
+  EXPECT_GE(s.total.foundMatched * 20, s.total.found * 9) << "precision below 45 %";
 }
 
 // The issue's target, goalpost recall of at least 60 % (with a precision of at least 50 %): NOT MET
-// (recall 21/39, 54 %: development half 16/21, held-out half 5/18; precision 21/41, 51 %; before the
+// (recall 22/39, 56 %: development half 17/21, held-out half 5/18; precision 22/43, 51 %; before the
+// field colour kept a chroma spread from grey 21/39, 16/21, 5/18, precision 21/41; before the
 // "greyer by minGreyerSpreads chroma spreads" rule 20/39, 15/21, 5/18, precision 20/41; before the
 // weak partner lines and the goal pairing 13/39, 11/21, 2/18, precision 13/25; the white-threshold
 // detector before that 11/39, 10/21, 1/18, precision 11/34), so disabled; run with
