@@ -45,8 +45,9 @@ TEST(RobotsLog2009, TheBallAndTheOwnBodyAreNoRobots) {
               robots, framesWithRobots, onBall);
   // Before the marker-lift and orange rules of robots.cpp: 64 robots in 62 frames, 52 over the ball.
   EXPECT_EQ(onBall, 0);
-  // Measured: 1 (frame 112, the camera robot's own red foot in mid-image, 0.15 m away). A bound, not a
-  // figure to reach: more than this means new false robots on real frames.
+  // Measured: 2 (frames 112 and 113, the camera robot's own red foot in mid-image, 0.15 m away; 1 with
+  // the LUT before the calibration's shading model). A bound, not a figure to reach: more than this
+  // means new false robots on real frames.
   EXPECT_LE(framesWithRobots, 3);
 }
 
