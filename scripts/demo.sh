@@ -41,8 +41,10 @@ elif [ -x "$naovi" ]; then
   "$naovi" render --out "$work/render" --count 20 --seed 7 --pitch 0.25 --yaw 0 --camera-height 0.5
   mkdir "$work/frames"
   mv "$work"/render/frame_???.yuyv "$work/frames/"
-  echo "== a LUT for them: naovi lut calibrate (k-means seeded with the field colours)"
-  "$naovi" lut calibrate --input "$work"/frames/frame_00{0,4,8}.yuyv --out "$work/demo.lut" --quiet 2>&1 | tail -1
+  # All the frames: the ball is in view in only some of them, and a class that no calibration frame
+  # shows is left empty (three frames without the ball gave a LUT without orange, and no ball).
+  echo "== a LUT for them: naovi lut calibrate on all 20 (k-means seeded with the field colours)"
+  "$naovi" lut calibrate --input "$work/frames" --out "$work/demo.lut" --quiet 2>&1 | tail -1
   echo "== naokit log convert: frames -> $work/demo-input.nklog"
   "$naokit" log convert "$work/frames" --out "$work/demo-input.nklog" 2>&1 | tail -1
 else
