@@ -13,6 +13,7 @@
 // diameter, BSF the ball step fraction, LC the line columns, MS the largest step: ScanlineConfig).
 // STAGE:POSE picks the frame of camera pose 0, 1 or 2 (scene.h; default 0), e.g.
 //   valgrind --tool=callgrind --toggle-collect='*stage_pipeline*' naovi_scan_ipp apipeline:1 10
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -124,5 +125,26 @@ int main(int argc, char** argv) {
   }
   std::printf("%s (pose %d) x %d: runs %d, samples %ld, checksum %u\n", argv[1], gPose, n, seg.runCount(),
               seg.samples(), sum);
+  // A digest of the last frame's runs, scanline bounds and boundary (FNV-1a over their fields): equal
+  // digests before and after a speed-up show the same output, not only the same counts.
+  std::uint64_t dg = 1469598103934665603ull;
+  const auto mix = [&dg](long long x) {
+    for (int b = 0; b < 8; ++b, x >>= 8) dg = (dg ^ static_cast<std::uint8_t>(x)) * 1099511628211ull;
+  };
+  for (int i = 0; i < seg.runCount(); ++i) {
+    const scan::Run& r = seg.runs()[i];
+    mix(r.u), mix(r.start), mix(r.end), mix(r.cls), mix(r.level);
+  }
+  for (const scan::Scanline& s : seg.scanlines())
+    mix(s.u), mix(s.vTop), mix(s.vBottom), mix(s.firstRun), mix(s.runCount);
+  mix(static_cast<int>(fb.status)), mix(fb.found);
+  for (int i = 0; i < fb.scanlines; ++i) mix(fb.u[i]), mix(fb.v[i]), mix(fb.inlier[i]);
+  for (double x : {fb.ransac.vLeft, fb.ransac.vRight, fb.regression.vLeft, fb.regression.vRight, fb.limit.vLeft,
+                   fb.limit.vRight}) {
+    long long bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    mix(bits);
+  }
+  std::printf("digest %016llx\n", static_cast<unsigned long long>(dg));
   return 0;
 }

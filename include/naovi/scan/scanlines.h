@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "naovi/image.h"
@@ -200,6 +201,8 @@ class ScanlineSegmenter {
   Run* walkColumn(const Classifier& cls, const std::uint8_t* col, std::ptrdiff_t stride, const Scanline& s, Run* out);
   template <bool Yuyv, class Classifier>
   Run* walkLower(const Classifier& cls, const ImageView& img, Run* out);
+  template <bool Yuyv, class Classifier>
+  Run* walkUpper(const Classifier& cls, const ImageView& img, Run* out);
   // Adaptive grid (cfg_.adaptive): level-0 columns at finest spacing, their coarseness in Scanline::spacing.
   bool gridOn_ = false;
   int nLower_ = 0;               // level-0 scanlines (the first nLower_ of lines_)
@@ -429,8 +432,8 @@ __attribute__((noinline)) Key keyChanged(ColumnRuns& st, const Classifier& cls, 
 }
 
 template <int OY, int OU, int OV, class Classifier>
-Run* ScanlineSegmenter::walkColumn(const Classifier& classifier, const std::uint8_t* col, std::ptrdiff_t stride,
-                                   const Scanline& s, Run* out) {
+__attribute__((noinline)) Run* ScanlineSegmenter::walkColumn(const Classifier& classifier, const std::uint8_t* col,
+                                                             std::ptrdiff_t stride, const Scanline& s, Run* out) {
   const Classifier cls = classifier;  // a local copy: the run stores cannot change its table pointer
   using SK = ScanKey<Classifier>;
   using Key = decltype(SK::key(cls, 0, 0, 0));
@@ -539,6 +542,65 @@ __attribute__((noinline)) Run* ScanlineSegmenter::walkLower(const Classifier& cl
   return st.out;
 }
 
+// All upper scanlines in one call, as walkLower: above the boundary the grid rows are vTop, vTop +
+// step, ... (no fine rows: coarseFrom is vTop), so each column is walkColumn's coarse loop with the
+// previous grid row v - step throughout; the samples are gridSamples' count plus the refined rows.
+template <bool Yuyv, class Classifier>
+__attribute__((noinline)) Run* ScanlineSegmenter::walkUpper(const Classifier& classifier, const ImageView& img,
+                                                            Run* out) {
+  const Classifier cls = classifier;  // a local copy: the walk's stores cannot change its table pointer
+  using SK = ScanKey<Classifier>;
+  using Key = decltype(SK::key(cls, 0, 0, 0));
+  Run* const base = runs_.data();
+  const int step = cfg_.step;
+  const std::ptrdiff_t stride = img.stride, inc = stride * step;
+  long samples = 0;
+  ColumnRuns st{out, img.data, stride, 0, 0, 0, 0, cfg_.refine};  // the per-column fields set per column
+  using OddY = std::integral_constant<int, Yuyv ? 2 : 3>;         // Y's byte in the macropixel: odd and even columns
+  using EvenY = std::integral_constant<int, Yuyv ? 0 : 1>;
+  const auto column = [&](auto oy, const Scanline& s) {
+    constexpr int OY = decltype(oy)::value, OU = Yuyv ? 1 : 0, OV = Yuyv ? 3 : 2;
+    const std::uint8_t* q = st.col + static_cast<std::ptrdiff_t>(s.vTop) * stride;
+    Key key = SK::key(cls, q[OY], q[OU], q[OV]);
+    st.start = s.vTop;
+    st.cur = SK::classOf(cls, key);
+    st.refined = 0;
+    int v = s.vTop + step;
+    q += inc;
+    const int vEnd = s.vBottom;
+    samples += 1 + (v < vEnd ? (vEnd - 1 - v) / step + 1 : 0);
+    // Two samples an iteration (one loop test and one branch for both), as walkAdaptiveColumn.
+    for (; v + step < vEnd; v += 2 * step, q += 2 * inc) {
+      const Key k0 = SK::key(cls, q[OY], q[OU], q[OV]);
+      const Key k1 = SK::key(cls, q[inc + OY], q[inc + OU], q[inc + OV]);
+      if (__builtin_expect((k0 != key) | (k1 != key), 0)) {
+        if (k0 != key) key = keyChanged<OY, OU, OV>(st, cls, v - step, v, key, k0);
+        if (k1 != key) key = keyChanged<OY, OU, OV>(st, cls, v, v + step, key, k1);
+      }
+    }
+    if (v < vEnd) {
+      const Key k = SK::key(cls, q[OY], q[OU], q[OV]);
+      if (k != key) key = keyChanged<OY, OU, OV>(st, cls, v - step, v, key, k);
+    }
+    st.emit(vEnd, st.cur);
+    samples += st.refined;
+  };
+  for (Scanline *s = lines_.data() + nLower_, *const e = lines_.data() + lines_.size(); s < e; ++s) {
+    s->firstRun = static_cast<int>(st.out - base);
+    s->runCount = 0;
+    if (s->vTop >= s->vBottom) continue;
+    st.col = img.data + 4 * (s->u >> 1);
+    st.tag = ColumnRuns::runBits(s->u, 0, 0, 0, s->level);
+    if ((s->u & 1) != 0)
+      column(OddY{}, *s);
+    else
+      column(EvenY{}, *s);
+    s->runCount = static_cast<int>(st.out - base) - s->firstRun;
+  }
+  samples_ += samples;
+  return st.out;
+}
+
 template <class Classifier>
 void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, const Classifier& cls) {
   segment(img, fb, cls, nullptr);
@@ -559,7 +621,12 @@ void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, c
       nRuns_ = static_cast<int>((yuyv ? walkLower<true>(cls, img, base) : walkLower<false>(cls, img, base)) - base);
       from = static_cast<std::size_t>(nLower_);
     }
-  for (std::size_t i = from; i < lines_.size(); ++i) {
+  // The fixed grid's lower scanlines (their fine rows), then with a YUV classifier the upper ones in
+  // one call (walkUpper).
+  std::size_t to = lines_.size();
+  if constexpr (Classifier::kFromYuv)
+    if (gridOn_) to = static_cast<std::size_t>(nLower_);
+  for (std::size_t i = from; i < to; ++i) {
     Scanline& s = lines_[i];
     s.firstRun = nRuns_;
     s.runCount = 0;
@@ -585,6 +652,12 @@ void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, c
     s.runCount = static_cast<int>(out - first);
     nRuns_ += s.runCount;
   }
+  if constexpr (Classifier::kFromYuv)
+    if (gridOn_) {
+      Run* const base = runs_.data();
+      nRuns_ = static_cast<int>(
+          (yuyv ? walkUpper<true>(cls, img, base + nRuns_) : walkUpper<false>(cls, img, base + nRuns_)) - base);
+    }
 }
 
 template <class Classifier>

@@ -403,6 +403,11 @@ struct RowLine {
 template <class Store>
 void linearRows(const RowLine& l, int u0, int du, int n, Store store) {
   if (n <= 0) return;
+  if (l.d == 0) {  // a level line (a + 0 uc / w is a for every column): one row for all
+    const int r = l.row(u0 + 0.5);
+    for (int i = 0; i < n; ++i) store(i, r);
+    return;
+  }
   constexpr double kOne = 4294967296.0;  // 2^32
   const double x0 = l.a + l.d * (u0 + 0.5) / l.w, dx = l.d * du / l.w;
   // Beyond +-2^20 rows (or not finite) the fixed point does not apply: the double expression per column.
@@ -415,6 +420,16 @@ void linearRows(const RowLine& l, int u0, int du, int n, Store store) {
   std::int64_t x = static_cast<std::int64_t>(std::llround(x0 * kOne));
   const int h = static_cast<int>(l.h);
   constexpr std::uint32_t kGuard = 1u << 12;  // 2^-20 in 32.32
+  // x is linear in i: when its first and last values lie in [0, h) so do all between, and the clamp
+  // of the loop below never applies (the guard test stays: the same rows).
+  const std::int64_t xLast = x + step * static_cast<std::int64_t>(n - 1);
+  if (x >= 0 && xLast >= 0 && (x >> 32) < h && (xLast >> 32) < h) {
+    for (int i = 0; i < n; ++i, x += step) {
+      const std::uint32_t frac = static_cast<std::uint32_t>(x);
+      store(i, frac + kGuard <= 2 * kGuard ? l.row(u0 + i * du + 0.5) : static_cast<int>(x >> 32));
+    }
+    return;
+  }
   for (int i = 0; i < n; ++i, x += step) {
     const std::uint32_t frac = static_cast<std::uint32_t>(x);
     int r;

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "naovi/color/lut.h"
+#include "naovi/scan/scanlines.h"
 #include "scene_fixture.h"
 
 namespace naovi::scan {
@@ -334,6 +336,47 @@ TEST(FieldBoundary, RansacShortcutsKeepTheExhaustiveConsensus) {
     partial += inliers < fb.found;
   }
   EXPECT_GT(partial, 1000);  // most sets have outliers: the shortcuts are exercised
+}
+
+}  // namespace
+}  // namespace naovi::scan
+
+namespace naovi::scan {
+namespace {
+
+// With a YUV classifier (the LUT) findFieldBoundary walks a pointer down each column; its points must
+// be those of the class-map walk over the same LUT's classes (the ColumnWalker path), in both byte
+// orders, on noisy frames (broken green runs), for every minGreenRun.
+TEST(FieldBoundary, PointerWalkFindsTheClassMapWalksPoints) {
+  const color::BitLut lut = testing::boxLut();
+  int compared = 0, found = 0;
+  for (int i = 0; i < 4; ++i) {
+    render::Scene s;
+    s.observer = Eigen::Vector3d(-1.0 + 0.6 * i, 0.3 * i - 0.5, 0.4 * i);
+    s.effects.noiseSigma = 4.0 * i;
+    const Rendered r = renderFrame(s, naoCamera(0.1 * i - 0.15, 0.1 + 0.05 * i));
+    const Image uyvy = testing::toUyvy(r.image);
+    std::vector<std::uint8_t> classes(320 * 240);
+    classifyImage(r.image.view(), lutClassifier(lut), classes.data());
+    const ClassMapClassifier map{classes.data(), 320};
+    for (int m = 1; m <= 5; ++m) {
+      FieldBoundaryConfig cfg;
+      cfg.minGreenRun = m;
+      cfg.scanlines = 16;
+      cfg.greenClass = lut.findClass("green");
+      const FieldBoundary want = findFieldBoundary(r.image.view(), r.camera, map, cfg);
+      for (const ImageView& iv : {r.image.view(), uyvy.view()}) {
+        const FieldBoundary got = findFieldBoundary(iv, r.camera, lutClassifier(lut), cfg);
+        for (int k = 0; k < got.scanlines; ++k) {
+          EXPECT_EQ(got.v[k], want.v[k]) << "scene " << i << " m " << m << " column " << got.u[k];
+          ++compared;
+          found += got.v[k] >= 0;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 4 * 5 * 2 * 16);
+  EXPECT_GT(found, compared / 2);
 }
 
 }  // namespace

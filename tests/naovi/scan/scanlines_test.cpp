@@ -236,6 +236,7 @@ TEST(ScanlineSegmenter, BoundsAreTheBoundaryRowsOfAnyLine) {
     fb.ransac = geometry::ImageLine{scale * next(-400, 2400) / 8.0, scale * next(-400, 2400) / 8.0};
     if (t % 7 == 0) fb.ransac.vRight = fb.ransac.vLeft;  // level, often on an integer row
     fb.limit = geometry::ImageLine{next(-800, 1600) / 8.0, next(-800, 1600) / 8.0};
+    if (t % 11 == 0) fb.limit.vRight = fb.limit.vLeft;  // a level goal-height limit too
     for (ScanlineSegmenter* seg : {&fixed, &fine}) {
       seg->segment(img.view(), fb, cls);
       for (const Scanline& s : seg->scanlines()) {
