@@ -101,30 +101,34 @@ class ColumnWalker {
   int u_, step_;
 };
 
+// A YUV classifier: the column's bytes through a pointer, and the classifier and image layout held by
+// value, so that a caller's stores (of the walk's results) cannot make them reload in its loops.
 template <class Classifier>
 class ColumnWalker<Classifier, true> {
  public:
-  ColumnWalker(const ImageView& img, const Classifier& cls, int u, int step) : img_(img), cls_(cls), step_(step) {
+  ColumnWalker(const ImageView& img, const Classifier& cls, int u, int step)
+      : cls_(cls), col_(img.data + 4 * (u / 2)), stride_(img.stride), step_(step) {
     const bool yuyv = img.format == PixelFormat::YUYV;
-    yOff_ = 2 * u + (yuyv ? 0 : 1);
-    cbOff_ = 4 * (u / 2) + (yuyv ? 1 : 0);
-    crOff_ = 4 * (u / 2) + (yuyv ? 3 : 2);
+    yOff_ = 2 * (u & 1) + (yuyv ? 0 : 1);
+    cbOff_ = yuyv ? 1 : 0;
+    crOff_ = yuyv ? 3 : 2;
   }
   ClassIndex at(int v) const {
-    const std::uint8_t* p = img_.row(v);
+    const std::uint8_t* p = col_ + static_cast<std::ptrdiff_t>(v) * stride_;
     return cls_.yuv(p[yOff_], p[cbOff_], p[crOff_]);
   }
   template <class F>
   void walk(int v0, int vEnd, F&& f) const {
-    const std::ptrdiff_t inc = static_cast<std::ptrdiff_t>(img_.stride) * step_;
-    const std::uint8_t* p = img_.row(v0);
+    const std::ptrdiff_t inc = stride_ * step_;
+    const std::uint8_t* p = col_ + static_cast<std::ptrdiff_t>(v0) * stride_;
     for (int v = v0; v < vEnd; v += step_, p += inc)
       if (!f(v, cls_.yuv(p[yOff_], p[cbOff_], p[crOff_]))) return;
   }
 
  private:
-  const ImageView& img_;
-  const Classifier& cls_;
+  const Classifier cls_;
+  const std::uint8_t* col_;
+  std::ptrdiff_t stride_;
   int step_;
   int yOff_, cbOff_, crOff_;
 };

@@ -23,7 +23,6 @@
 #pragma once
 
 #include <array>
-#include <cstddef>
 #include <cstdint>
 
 #include "naovi/geometry/camera_model.h"
@@ -115,43 +114,20 @@ FieldBoundary findFieldBoundary(const ImageView& img, const geometry::CameraMode
     // (rows v0 + m - 1, v0 + 2m - 1, ...: every run of m rows holds exactly one of them); at a green
     // sample, the run around it is measured row by row. Same result as testing every row.
     const int m = cfg.minGreenRun;
-    if constexpr (Classifier::kFromYuv) {
-      // The same walk through a pointer into the column (row r's bytes at col + r stride), with a local
-      // copy of the classifier (the stores to fb cannot change its table pointer).
-      const Classifier c = cls;
-      const bool yuyv = img.format == PixelFormat::YUYV;
-      const std::uint8_t* const col = img.data + 4 * (u / 2);
-      const int oy = (u & 1) * 2 + (yuyv ? 0 : 1), ou = yuyv ? 1 : 0, ov = yuyv ? 3 : 2;
-      const std::ptrdiff_t stride = img.stride, inc = stride * m;
-      const ClassIndex g = cfg.greenClass;
-      const auto green = [&](const std::uint8_t* q) { return c.yuv(q[oy], q[ou], q[ov]) == g; };
-      const std::uint8_t* p = col + static_cast<std::ptrdiff_t>(v0 + m - 1) * stride;
-      for (int r = v0 + m - 1; r < img.height; r += m, p += inc) {
-        if (!green(p)) continue;
-        int a = r;
-        for (const std::uint8_t* q = p - stride; a > v0 && green(q); q -= stride) --a;
-        int e = r + 1;  // one past the green rows counted from a
-        for (const std::uint8_t* q = p + stride; e - a < m && e < img.height && green(q); q += stride) ++e;
-        if (e - a >= m) {
-          fb.v[i] = a;
-          break;
-        }
+    const ColumnWalker<Classifier> col(img, cls, u, m);
+    const ClassIndex green = cfg.greenClass;
+    col.walk(v0 + m - 1, img.height, [&](int r, ClassIndex c) {
+      if (c != green) return true;
+      int a = r;
+      while (a > v0 && col.at(a - 1) == green) --a;
+      int e = r + 1;  // one past the green rows counted from a
+      while (e - a < m && e < img.height && col.at(e) == green) ++e;
+      if (e - a >= m) {
+        fb.v[i] = a;
+        return false;
       }
-    } else {
-      const ColumnWalker<Classifier> col(img, cls, u, 1);
-      for (int r = v0 + m - 1; r < img.height; r += m) {
-        if (col.at(r) != cfg.greenClass) continue;
-        int a = r;
-        while (a > v0 && col.at(a - 1) == cfg.greenClass) --a;
-        int e = r + 1;  // one past the green rows counted from a
-        while (e - a < m && e < img.height && col.at(e) == cfg.greenClass) ++e;
-        if (e - a >= m) {
-          fb.v[i] = a;
-          break;
-        }
-        // A shorter run [a, e): the next sample r + m is past it, and inside any run of m from e + 1 on.
-      }
-    }
+      return true;  // a shorter run [a, e): the next sample r + m is past it, and inside any run of m from e + 1 on
+    });
   }
   fitFieldBoundary(fb, cfg, &camera);
   return fb;

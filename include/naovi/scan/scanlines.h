@@ -614,20 +614,14 @@ void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, c
   setBounds(fb);
   if (gridOn_ && img.stride != offStride_) setRowOffsets(img.stride);
   const bool yuyv = img.format == PixelFormat::YUYV;
-  std::size_t from = 0;
   if constexpr (Classifier::kFromYuv)
-    if (gridOn_) {  // the adaptive lower scanlines (they count their own samples)
+    if (gridOn_) {  // the adaptive grid: the lower, then the upper scanlines, each set in one call
       Run* const base = runs_.data();
-      nRuns_ = static_cast<int>((yuyv ? walkLower<true>(cls, img, base) : walkLower<false>(cls, img, base)) - base);
-      from = static_cast<std::size_t>(nLower_);
+      Run* const lower = yuyv ? walkLower<true>(cls, img, base) : walkLower<false>(cls, img, base);
+      nRuns_ = static_cast<int>((yuyv ? walkUpper<true>(cls, img, lower) : walkUpper<false>(cls, img, lower)) - base);
+      return;
     }
-  // The fixed grid's lower scanlines (their fine rows), then with a YUV classifier the upper ones in
-  // one call (walkUpper).
-  std::size_t to = lines_.size();
-  if constexpr (Classifier::kFromYuv)
-    if (gridOn_) to = static_cast<std::size_t>(nLower_);
-  for (std::size_t i = from; i < to; ++i) {
-    Scanline& s = lines_[i];
+  for (Scanline& s : lines_) {
     s.firstRun = nRuns_;
     s.runCount = 0;
     if (s.vTop >= s.vBottom) continue;
@@ -652,12 +646,6 @@ void ScanlineSegmenter::segment(const ImageView& img, const FieldBoundary& fb, c
     s.runCount = static_cast<int>(out - first);
     nRuns_ += s.runCount;
   }
-  if constexpr (Classifier::kFromYuv)
-    if (gridOn_) {
-      Run* const base = runs_.data();
-      nRuns_ = static_cast<int>(
-          (yuyv ? walkUpper<true>(cls, img, base + nRuns_) : walkUpper<false>(cls, img, base + nRuns_)) - base);
-    }
 }
 
 template <class Classifier>

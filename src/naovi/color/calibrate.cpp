@@ -39,15 +39,15 @@ int classIndexByName(const std::vector<ColorClass>& classes, const std::string& 
   return -1;
 }
 
-// Weighted zeroth, first and second moments of pixels in YUV.
+// Zeroth, first and second moments of pixels in YUV.
 struct Moments {
   double n = 0, s[3] = {0, 0, 0}, ss[6] = {0, 0, 0, 0, 0, 0};  // ss: yy yu yv uu uv vv
-  void add(const std::array<std::uint8_t, 3>& p, double wt) {
+  void add(const std::array<std::uint8_t, 3>& p) {
     const double x[3] = {static_cast<double>(p[0]), static_cast<double>(p[1]), static_cast<double>(p[2])};
-    n += wt;
+    n += 1;
     for (int a = 0, i = 0; a < 3; ++a) {
-      s[a] += wt * x[a];
-      for (int b = a; b < 3; ++b) ss[i++] += wt * x[a] * x[b];
+      s[a] += x[a];
+      for (int b = a; b < 3; ++b) ss[i++] += x[a] * x[b];
     }
   }
 };
@@ -391,7 +391,7 @@ CalibrationResult calibrate(const std::vector<ImageView>& frames, const Calibrat
   report(0.65, "mixture");
   std::vector<Gauss> gs(K);
   std::vector<Moments> mom(K);
-  for (std::size_t i = 0; i < n; ++i) mom[K == 1 ? 0 : labels.at<int>(static_cast<int>(i))].add(px[i], 1.0);
+  for (std::size_t i = 0; i < n; ++i) mom[K == 1 ? 0 : labels.at<int>(static_cast<int>(i))].add(px[i]);
   for (int k = 0; k < K; ++k) gs[k] = toGauss(mom[k], static_cast<double>(n), opt.minVariance);
   res.lightSpread = opt.lightSpread >= 0 ? opt.lightSpread : lightSpread(px, labels, cents, groundIdx);
   for (int k = 0; k < K; ++k)

@@ -16,6 +16,7 @@ namespace naovi::render {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kWidth = 320, kHeight = 240;  // QVGA
 
 }  // namespace
 
@@ -36,6 +37,7 @@ std::vector<RobotViewSample> renderRobotViewSamples(std::uint32_t seed, int fram
   std::vector<RobotViewSample> out;
   RobotViewSampleCounts n;
   Image img;
+  scan::ScanlineSegmenter seg(kWidth, kHeight);
   for (int i = 0; i < frames; ++i) {
     Scene s;
     s.hasBall = false;
@@ -49,8 +51,8 @@ std::vector<RobotViewSample> renderRobotViewSamples(std::uint32_t seed, int fram
     r.team = uni(rng) < 0.5 ? Red : RobotBlue;
     // Facings spread over the three views and the angles between them.
     r.heading = a + kPi + (uni(rng) - 0.5) * 2 * kPi;
-    // A Nao V3 top camera at QVGA, 0.5 m high, looking at the robot's foot.
-    const geometry::CameraModel cam(geometry::Intrinsics::naoV3(320, 240),
+    // A Nao V3 top camera, 0.5 m high, looking at the robot's foot.
+    const geometry::CameraModel cam(geometry::Intrinsics::naoV3(kWidth, kHeight),
                                     geometry::cameraPose(Eigen::Vector3d(0.05, 0, 0.5), 0, std::atan2(0.45, dist)));
     Truth truth;
     renderScene(s, cam, img, truth);
@@ -60,7 +62,6 @@ std::vector<RobotViewSample> renderRobotViewSamples(std::uint32_t seed, int fram
     if (painted[0].markerPixels < 30) continue;
     ++n.visible;
     const ImageView view = img.view();
-    scan::ScanlineSegmenter seg(view.width, view.height);
     const auto cls = scan::lutClassifier(lut);
     const scan::FieldBoundary boundary = scan::findFieldBoundary(view, cam, cls);
     seg.segment(view, boundary, cls);
